@@ -1,0 +1,65 @@
+cmake_minimum_required(VERSION 3.18)
+project(pgreport VERSION 0.1.0 LANGUAGES CXX)
+
+# One build: the C++ core library, the pybind11 extension pgreport._core and
+# the GoogleTest suite.  scikit-build-core drives it for `pip install`.
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(PG_BUILD_PYTHON "Build the pgreport._core extension" ON)
+option(PG_BUILD_TESTS "Build the GoogleTest suite (ctest)" OFF)
+option(PG_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Ceres REQUIRED)
+message(STATUS "Ceres ${Ceres_VERSION}, Eigen ${Eigen3_VERSION}")
+
+if(PG_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_library(pg_core STATIC
+  cpp/src/ceres_check.cpp
+  cpp/src/fourier_series.cpp
+  cpp/src/gear_pair.cpp
+  cpp/src/linear_analysis.cpp
+  cpp/src/planetary.cpp
+  cpp/src/system.cpp
+)
+target_include_directories(pg_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include)
+target_link_libraries(pg_core PUBLIC Eigen3::Eigen Ceres::ceres)
+target_compile_options(pg_core PRIVATE -Wall -Wextra)
+set_target_properties(pg_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+if(PG_BUILD_PYTHON)
+  find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG REQUIRED)
+  pybind11_add_module(_core MODULE
+    cpp/bindings/module.cpp
+    cpp/bindings/bind_system.cpp
+    cpp/bindings/bind_models.cpp
+    cpp/bindings/bind_linear.cpp
+  )
+  target_link_libraries(_core PRIVATE pg_core)
+  target_compile_definitions(_core PRIVATE PG_VERSION="${PROJECT_VERSION}")
+  install(TARGETS _core LIBRARY DESTINATION pgreport)
+endif()
+
+if(PG_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+  add_executable(pg_tests
+    cpp/tests/test_fourier_series.cpp
+    cpp/tests/test_system.cpp
+    cpp/tests/test_planetary.cpp
+  )
+  target_link_libraries(pg_tests PRIVATE pg_core GTest::gtest_main)
+  include(GoogleTest)
+  gtest_discover_tests(pg_tests)
+endif()

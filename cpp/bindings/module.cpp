@@ -1,0 +1,16 @@
+// pgreport._core: the private compiled module.  The public API is Python.
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "pg/ceres_check.hpp"
+#include "register.hpp"
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "pgreport compiled core (private; use the pgreport package)";
+  m.attr("__version__") = PG_VERSION;
+  m.def("ceres_version", &pg::ceres_version);
+  m.def("ceres_smoke_solve", &pg::ceres_smoke_solve);
+  pg::bindings::register_system(m);
+  pg::bindings::register_models(m);
+  pg::bindings::register_linear(m);
+}

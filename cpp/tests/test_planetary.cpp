@@ -1,0 +1,92 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "pg/ceres_check.hpp"
+#include "pg/linear_analysis.hpp"
+#include "pg/planetary.hpp"
+
+namespace pg {
+namespace {
+
+// MODEL.md section 6 defaults, SI.
+PlanetaryInput sun_hu_defaults(int planets = 3) {
+  PlanetaryInput in;
+  in.planets = planets;
+  in.m_s = 0.417;
+  in.m_p = 0.254;
+  in.I_h = 202e-6;
+  in.I_s = 0.5 * 0.417 * std::pow(2.5e-3 * 15 / 2, 2);
+  in.I_p = 140e-6;
+  in.I_c = 6000e-6;
+  in.I_l = 1980e-6;
+  in.k_s = 4.24e8;
+  in.K_cl = 4.95e5;
+  in.K_hs = 4.58e5;
+  for (int i = 0; i < planets; ++i) {
+    in.sun_meshes.push_back({"sp" + std::to_string(i + 1),
+                             FourierSeries::cosine(2.42e8, 0.43e8, 0.0),
+                             FourierSeries::cosine(0.0, 20e-6, 0.0), 50e-6});
+    in.ring_meshes.push_back({"rp" + std::to_string(i + 1),
+                              FourierSeries::cosine(2.91e8, 0.47e8, 0.0),
+                              FourierSeries::cosine(0.0, 20e-6, 0.0), 50e-6});
+  }
+  return in;
+}
+
+TEST(Planetary, RigidModeIsRemovedAndMassIsIdentity) {
+  const PlanetaryAssembly a = assemble_planetary(sun_hu_defaults());
+  EXPECT_EQ(a.system.dofs(), 8);
+  // Every element deflects nothing under the rigid motion.
+  EXPECT_NEAR((a.physical_directions.transpose() * a.rigid_mode).norm(), 0.0, 1e-14);
+  // Phi is M-orthogonal to the rigid mode and M-orthonormal.
+  EXPECT_NEAR((a.physical_basis.transpose() * a.physical_mass * a.rigid_mode).norm(),
+              0.0, 1e-12);
+  EXPECT_NEAR((a.system.mass() - Eigen::MatrixXd::Identity(8, 8)).norm(), 0.0, 1e-12);
+  // Balanced load: no net force on the rigid mode.
+  EXPECT_NEAR(a.rigid_mode.dot(a.physical_force), 0.0,
+              1e-12 * a.physical_force.norm());
+}
+
+TEST(Planetary, ReferenceMeshHasUnitFrequency) {
+  const PlanetaryAssembly a = assemble_planetary(sun_hu_defaults());
+  // k_sp1,m / (M_ref w_n^2) = 1 by the definition of w_n (MODEL.md section 4).
+  EXPECT_NEAR(a.system.element(0).stiffness.mean, 1.0, 1e-14);
+  EXPECT_NEAR(a.derived.omega_n,
+              std::sqrt(2.42e8 / a.derived.M_sd), 1e-9 * a.derived.omega_n);
+}
+
+TEST(Planetary, StaticSolutionKeepsEveryMeshInContact) {
+  const PlanetaryAssembly a = assemble_planetary(sun_hu_defaults());
+  const StaticSolution s = static_solution(a.system);
+  for (int j = 0; j < a.system.num_elements(); ++j) {
+    EXPECT_EQ(s.contact[j], 1) << a.system.element(j).name;
+    EXPECT_GT(s.deflection[j], 5.0);  // beyond b = 5 b_c
+  }
+}
+
+TEST(Planetary, GeneralPlanetCountsAssemble) {
+  for (int n : {1, 2, 4, 5}) {
+    const PlanetaryAssembly a = assemble_planetary(sun_hu_defaults(n));
+    EXPECT_EQ(a.system.dofs(), n + 5);
+    EXPECT_EQ(a.system.num_outputs(), 2 * n + 4);
+    EXPECT_EQ(natural_modes(a.system).frequencies.size(), n + 5);
+  }
+}
+
+TEST(Planetary, RejectsToothCountsThatDoNotClose) {
+  PlanetaryInput in = sun_hu_defaults();
+  in.z_r = 64;
+  EXPECT_THROW(assemble_planetary(in), std::invalid_argument);
+  in = sun_hu_defaults();
+  in.m_p = -1;
+  EXPECT_THROW(assemble_planetary(in), std::invalid_argument);
+}
+
+TEST(Ceres, IsLinkedAndSolves) {
+  EXPECT_NEAR(ceres_smoke_solve(), 10.0, 1e-8);
+  EXPECT_FALSE(ceres_version().empty());
+}
+
+}  // namespace
+}  // namespace pg

@@ -1,0 +1,141 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <Eigen/Dense>
+
+#include "pg/gear_pair.hpp"
+#include "pg/linear_analysis.hpp"
+#include "pg/system.hpp"
+
+namespace pg {
+namespace {
+
+// Two dofs, one dead-zone element with stiffness ripple and error.
+SystemDefinition two_dof_definition() {
+  SystemDefinition d;
+  d.mass = (Eigen::Matrix2d() << 2.0, 0.1, 0.1, 1.0).finished();
+  d.damping = (Eigen::Matrix2d() << 0.05, 0.0, 0.0, 0.02).finished();
+  d.stiffness = (Eigen::Matrix2d() << 3.0, -1.0, -1.0, 2.0).finished();
+  Element e;
+  e.name = "e1";
+  e.direction = Eigen::Vector2d(1.0, -0.5);
+  e.half_gap = 0.3;
+  e.stiffness = FourierSeries::cosine(1.5, 0.3, 0.2);
+  e.excitation = FourierSeries::cosine(0.0, 0.4, -0.1);
+  e.damping = 0.07;
+  d.elements.push_back(e);
+  d.force.mean = Eigen::Vector2d(0.2, -0.1);
+  d.force.cos_coeffs = Eigen::MatrixXd::Constant(2, 1, 0.05);
+  d.force.sin_coeffs = Eigen::MatrixXd::Zero(2, 1);
+  d.output_map = Eigen::MatrixXd::Identity(2, 2);
+  d.output_excitation = Eigen::MatrixXd::Zero(2, 1);
+  d.output_names = {"a", "b"};
+  return d;
+}
+
+TEST(System, RhsEqualsHandWrittenEquation) {
+  const SystemDefinition d = two_dof_definition();
+  const System s(d);
+  SystemWorkspace ws = s.make_workspace();
+  const double omega = 1.3, tau = 0.8;
+  const Eigen::Vector4d y(0.9, -0.2, 0.4, 0.1);
+  Eigen::VectorXd dydt(4);
+  s.rhs(tau, y, omega, ws, dydt);
+
+  const double theta = omega * tau;
+  const Element& e = d.elements[0];
+  const Eigen::Vector2d q = y.head<2>(), v = y.tail<2>();
+  const double delta = e.direction.dot(q) - e.excitation.value(theta);
+  const double rate = e.direction.dot(v) - omega * e.excitation.derivative(theta);
+  const double w = e.stiffness.value(theta) * dead_zone(delta, e.half_gap) +
+                   e.damping * rate;
+  const Eigen::Vector2d force =
+      d.force.mean + d.force.cos_coeffs.col(0) * std::cos(theta);
+  const Eigen::Vector2d acc = d.mass.inverse() *
+      (force - d.damping * v - d.stiffness * q - e.direction * w);
+  EXPECT_NEAR((dydt.head<2>() - v).norm(), 0.0, 1e-15);
+  EXPECT_NEAR((dydt.tail<2>() - acc).norm(), 0.0, 1e-13);
+}
+
+TEST(System, JacobianMatchesFiniteDifferences) {
+  const System s(two_dof_definition());
+  SystemWorkspace ws = s.make_workspace();
+  const double omega = 0.9, tau = 2.1;
+  // In contact (deflection well beyond the gap) and inside the gap.
+  for (const Eigen::Vector4d y : {Eigen::Vector4d(1.5, -0.4, 0.3, -0.2),
+                                  Eigen::Vector4d(0.05, 0.02, 0.3, -0.2)}) {
+    Eigen::MatrixXd jac(4, 4);
+    s.rhs_jacobian(tau, y, omega, ws, jac);
+    Eigen::VectorXd fp(4), fm(4);
+    for (int k = 0; k < 4; ++k) {
+      Eigen::Vector4d yp = y, ym = y;
+      const double h = 1e-6;
+      yp[k] += h;
+      ym[k] -= h;
+      s.rhs(tau, yp, omega, ws, fp);
+      s.rhs(tau, ym, omega, ws, fm);
+      EXPECT_NEAR((jac.col(k) - (fp - fm) / (2 * h)).norm(), 0.0, 1e-8);
+    }
+  }
+}
+
+TEST(System, RejectsBadDefinitions) {
+  SystemDefinition d = two_dof_definition();
+  d.mass(0, 0) = -1.0;
+  EXPECT_THROW(System{d}, std::invalid_argument);
+  d = two_dof_definition();
+  d.elements[0].half_gap = -0.1;
+  EXPECT_THROW(System{d}, std::invalid_argument);
+  d = two_dof_definition();
+  d.output_names.pop_back();
+  EXPECT_THROW(System{d}, std::invalid_argument);
+}
+
+TEST(GearPair, EqualsItsOneLineEquation) {
+  const GearPairInput in{0.05, 0.1, 0.08, 1.0, 0.2};
+  const System s = assemble_gear_pair(in);
+  SystemWorkspace ws = s.make_workspace();
+  for (double x : {-2.0, -0.5, 0.3, 1.7}) {
+    const double v = 0.3, omega = 1.4, tau = 0.6, theta = omega * tau;
+    Eigen::VectorXd dydt(2);
+    s.rhs(tau, Eigen::Vector2d(x, v), omega, ws, dydt);
+    const double f = x > 1 ? x - 1 : (x < -1 ? x + 1 : 0.0);
+    const double expected = in.Fm + in.Fa * std::cos(theta) - 2 * in.zeta * v -
+                            (1 + in.khat * std::cos(theta)) * f;
+    EXPECT_NEAR(dydt[1], expected, 1e-14);
+  }
+}
+
+TEST(LinearAnalysis, ResponseSolvesTheHarmonicEquation) {
+  SystemDefinition d = two_dof_definition();
+  d.elements[0].half_gap = 0.0;
+  d.elements[0].stiffness = FourierSeries::constant(1.5);
+  const System s(d);
+  const double omega = 0.7;
+  const Eigen::VectorXcd Q = linear_response_dofs(s, omega, 1);
+  // Residual of M q'' + C_t q' + K_c q = F + g (k e + c e') at harmonic 1.
+  const std::complex<double> iw(0.0, omega);
+  const Element& e = d.elements[0];
+  const Eigen::VectorXcd lhs =
+      (s.mean_contact_stiffness().cast<std::complex<double>>() +
+       iw * s.total_damping().cast<std::complex<double>>() +
+       iw * iw * d.mass.cast<std::complex<double>>()) * Q;
+  const Eigen::VectorXcd rhs =
+      d.force.cos_coeffs.col(0).cast<std::complex<double>>() +
+      e.direction.cast<std::complex<double>>() *
+          ((1.5 + iw * e.damping) * e.excitation.phasor(1));
+  EXPECT_NEAR((lhs - rhs).norm(), 0.0, 1e-13);
+}
+
+TEST(LinearAnalysis, StaticSolutionOfGearPairSitsBeyondTheGap) {
+  const System s = assemble_gear_pair(GearPairInput{0.05, 0.1, 0.08, 1.0, 0.0});
+  const StaticSolution st = static_solution(s);
+  EXPECT_NEAR(st.q[0], 1.1, 1e-14);
+  EXPECT_EQ(st.contact[0], 1);
+  const System free_pair = assemble_gear_pair(GearPairInput{0.05, 0.0, 0.08, 1.0, 0.0});
+  EXPECT_THROW(static_solution(free_pair), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace pg

@@ -1,0 +1,50 @@
+"""A readable text summary of an assembled planetary model."""
+from __future__ import annotations
+
+import math
+
+from .models import PlanetaryModel
+from .parameters import Parameters, sun_hu_2003
+
+
+def _row(label: str, value: str) -> str:
+    return f"  {label:<44} {value}"
+
+
+def model_summary(model: PlanetaryModel) -> str:
+    p: Parameters = model.params
+    d = model.derived
+    default = sun_hu_2003()
+    lines = [f"pgreport model: parameter set '{p.name}', n = {p.n} planets",
+             "", "Parameters differing from sun_hu_2003:"]
+    changed = [f.name for f in p.__dataclass_fields__.values()
+               if f.name != "name" and getattr(p, f.name) != getattr(default, f.name)]
+    lines += [_row(k, repr(getattr(p, k))) for k in changed] or ["  (none)"]
+    lines += ["", "Derived quantities (SI):"]
+    lines += [
+        _row("base radii r_bs, r_bp, r_br, r_bc [mm]",
+             ", ".join(f"{d[k] * 1e3:.4f}" for k in ("r_bs", "r_bp", "r_br", "r_bc"))),
+        _row("I_s [kg mm^2]", f"{d['I_s'] * 1e6:.2f}" + ("" if p.I_s is not None else "  (solid-disc default)")),
+        _row("equivalent masses M_h, M_s, M_p, M_c, M_l [kg]",
+             ", ".join(f"{d[k]:.4f}" for k in ("M_h", "M_s", "M_p", "M_c", "M_l"))),
+        _row("shaft stiffness k_hs, k_cl [N/m]", f"{d['k_hs']:.4e}, {d['k_cl']:.4e}"),
+        _row("damping masses M_sd, M_rd, M_hs, M_cl [kg]",
+             ", ".join(f"{d[k]:.4f}" for k in ("M_sd", "M_rd", "M_hs", "M_cl"))),
+        _row("damping c_sp1, c_rp1, c_hs, c_cl, c_bearing [N s/m]",
+             ", ".join(f"{v:.2f}" for v in (d["c_sp"][0], d["c_rp"][0], d["c_hs"], d["c_cl"], d["c_bearing"]))),
+        _row("forces P_h, P_l [N]", f"{d['P_h']:.1f}, {d['P_l']:.1f}"
+             + ("  (balanced load)" if p.T_l is None else "")),
+        _row("omega_n [rad/s] / [Hz]", f"{model.omega_n:.1f} / {model.omega_n / (2 * math.pi):.1f}"),
+    ]
+    freqs = model.natural_frequencies()
+    lines += ["", "Natural frequencies (all meshes in contact, mean stiffness):",
+              "  " + " ".join(f"{'mode':>4} {'Omega':>9} {'Hz':>10}".split(" ", 0))]
+    lines += [f"  {k + 1:>4} {w:>9.4f} {w * model.omega_n / (2 * math.pi):>10.1f}"
+              for k, w in enumerate(freqs)]
+    state = model.static_state()
+    lines += ["", "Static solution at the mean load (b_c units):"]
+    lines += [_row(name, f"{round(value, 10) + 0.0:+.5f}") for name, value in state.outputs.items()]
+    lines += ["", "Mesh deflection beyond the backlash |delta| - b (b_c units):"]
+    lines += [_row(f"{mesh} ({'in contact' if state.contact[mesh] else 'in the gap'})",
+                   f"{state.beyond_backlash[mesh]:+.5f}") for mesh in model.mesh_names]
+    return "\n".join(lines)
