@@ -49,6 +49,9 @@ if(PG_BUILD_PYTHON)
   target_link_libraries(_core PRIVATE pg_core)
   target_compile_definitions(_core PRIVATE PG_VERSION="${PROJECT_VERSION}")
   install(TARGETS _core LIBRARY DESTINATION pgreport)
+  # The report templates live at the top of the repository (design card) and
+  # are installed into the package.
+  install(DIRECTORY templates/ DESTINATION pgreport/templates)
 endif()
 
 if(PG_BUILD_TESTS)

@@ -6,7 +6,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 PIP := $(PY) -m pip
 BUILD := build/py
-SOURCES := $(shell find cpp pgreport -type f \( -name '*.cpp' -o -name '*.hpp' -o -name '*.py' -o -name '*.pyi' -o -name '*.toml' \)) CMakeLists.txt pyproject.toml
+SOURCES := $(shell find cpp pgreport templates -type f \( -name '*.cpp' -o -name '*.hpp' -o -name '*.py' -o -name '*.pyi' -o -name '*.toml' -o -name '*.yaml' -o -name '*.j2' \)) CMakeLists.txt pyproject.toml
 
 .PHONY: setup report test test-cpp test-asan test-py bench model clean
 
@@ -22,8 +22,8 @@ $(VENV)/.deps: tools/requirements-dev.txt build/.system-packages
 	$(PIP) install -q -r tools/requirements-dev.txt
 	@touch $@
 
-$(VENV)/.installed: $(VENV)/.deps $(SOURCES)
-	$(PIP) install -q --no-build-isolation --no-deps .
+$(VENV)/.installed: $(VENV)/.deps $(SOURCES) $(wildcard templates/*)
+	$(PIP) install -q --no-build-isolation ".[test]"
 	@touch $@
 
 report: setup

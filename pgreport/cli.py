@@ -1,6 +1,13 @@
-"""Command line: ``pgreport model`` prints the model summary.
+"""Command line of pgreport.
 
-Bad input gives a one-line message naming the field and exit code 2.
+    pgreport run study.yaml [-o OUT] [--jobs N] [--scheduler ADDRESS]
+    pgreport render OUT
+    pgreport validate study.yaml
+    pgreport init [study.yaml]
+    pgreport model [NAME=VALUE ...]
+
+Bad input gives a one-line message naming the field (and the YAML line) and
+exit code 2, never a traceback.
 """
 from __future__ import annotations
 
@@ -8,12 +15,20 @@ import argparse
 import ast
 import sys
 from collections.abc import Sequence
+from importlib import resources
+from pathlib import Path
 
-from .models import PlanetaryModel
 from .parameters import ParameterError, load_set
-from .summary import model_summary
 
 EXIT_BAD_INPUT = 2
+EXIT_INTERRUPTED = 130
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # argparse's own exit code is 2 already
+        self.print_usage(sys.stderr)
+        print(f"pgreport: error: {message}", file=sys.stderr)
+        raise SystemExit(EXIT_BAD_INPUT)
 
 
 def _parse_assignment(text: str) -> tuple[str, object]:
@@ -28,8 +43,24 @@ def _parse_assignment(text: str) -> tuple[str, object]:
 
 
 def _build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="pgreport", description=__doc__)
-    sub = parser.add_subparsers(dest="command", required=True)
+    parser = _Parser(prog="pgreport", description="Nonlinear dynamics of planetary gear sets with backlash.")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    run = sub.add_parser("run", help="run a study and render its report")
+    run.add_argument("study", type=Path)
+    run.add_argument("-o", "--out", type=Path, help="output folder (default: the study's report.output)")
+    run.add_argument("-j", "--jobs", type=int, help="local worker processes (default: cores)")
+    run.add_argument("--scheduler", help="address of a running Dask scheduler (tcp://host:port)")
+    run.add_argument("--no-pdf", action="store_true", help="skip the PDF")
+    run.add_argument("--retry-failed", action="store_true", help="recompute stored cases that failed")
+    run.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    render = sub.add_parser("render", help="re-render OUT/index.html and OUT/report.pdf from stored results")
+    render.add_argument("out", type=Path)
+    render.add_argument("--no-pdf", action="store_true")
+    validate = sub.add_parser("validate", help="only validate a study file")
+    validate.add_argument("study", type=Path)
+    init = sub.add_parser("init", help="write a commented example study file")
+    init.add_argument("path", type=Path, nargs="?", default=Path("study.yaml"))
+    init.add_argument("--force", action="store_true", help="overwrite an existing file")
     model = sub.add_parser("model", help="print the assembled model's summary")
     model.add_argument("--set", dest="parameter_set", default="sun_hu_2003",
                        help="named parameter set (default: sun_hu_2003)")
@@ -39,6 +70,9 @@ def _build_parser() -> argparse.ArgumentParser:
 
 
 def _cmd_model(args: argparse.Namespace) -> int:
+    from .models import PlanetaryModel
+    from .summary import model_summary
+
     params = load_set(args.parameter_set)
     changes = dict(_parse_assignment(a) for a in args.overrides)
     if changes:
@@ -47,15 +81,72 @@ def _cmd_model(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_validate(args: argparse.Namespace) -> int:
+    from .study import load_study
+
+    study = load_study(args.study)
+    counts = ", ".join(f"{name}: {len(c)}" for name, c in study.cases.items())
+    print(f"{args.study}: valid; {len(study.all_cases())} cases ({counts})")
+    return 0
+
+
+def _cmd_init(args: argparse.Namespace) -> int:
+    if args.path.exists() and not args.force:
+        raise ParameterError("path", f"{args.path} exists; use --force to overwrite")
+    text = (resources.files("pgreport") / "example_study.yaml").read_text()
+    args.path.write_text(text)
+    print(f"wrote {args.path}; run it with: pgreport run {args.path}")
+    return 0
+
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    from .report import render_report
+    from .runner import run_study
+    from .study import load_study
+
+    study = load_study(args.study)
+    out = args.out if args.out is not None else Path(study.spec.report.output)
+    if args.jobs is not None and args.jobs < 1:
+        raise ParameterError("--jobs", "must be >= 1")
+    results = run_study(study, out, jobs=args.jobs, scheduler=args.scheduler,
+                        progress=not args.quiet, retry_failed=args.retry_failed)
+    written = render_report(out, pdf=study.spec.report.pdf and not args.no_pdf)
+    failed = [c for c in results.cases if c.status != "ok"]
+    print(f"report: {written['html'].resolve()}")
+    if "pdf" in written:
+        print(f"pdf:    {written['pdf'].resolve()}")
+    if failed:
+        print(f"{len(failed)} of {len(results.cases)} cases incomplete: see the report's failures section",
+              file=sys.stderr)
+    return 0
+
+
+def _cmd_render(args: argparse.Namespace) -> int:
+    from .report import render_report
+
+    if not (args.out / "study.json").exists():
+        raise ParameterError("out", f"{args.out} holds no stored study (no study.json)")
+    written = render_report(args.out, pdf=not args.no_pdf)
+    print(f"report: {written['html'].resolve()}")
+    return 0
+
+
+COMMANDS = {"model": _cmd_model, "validate": _cmd_validate, "init": _cmd_init,
+            "run": _cmd_run, "render": _cmd_render}
+
+
 def main(argv: Sequence[str] | None = None) -> int:
+    from .yamlsource import StudyInputError
+
     args = _build_parser().parse_args(argv)
     try:
-        if args.command == "model":
-            return _cmd_model(args)
-    except (ParameterError, ValueError, TypeError) as err:
+        return COMMANDS[args.command](args)
+    except (StudyInputError, ParameterError) as err:
         print(f"pgreport: error: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    return 0  # pragma: no cover
+    except KeyboardInterrupt:
+        print("pgreport: interrupted; finished cases are stored, rerun to resume", file=sys.stderr)
+        return EXIT_INTERRUPTED
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -27,6 +27,7 @@ __all__ = [
     "StiffnessCurve",
     "available_sets",
     "load_set",
+    "parameters_from_dict",
     "sun_hu_2003",
 ]
 
@@ -196,9 +197,18 @@ class Parameters:
             if isinstance(value, StiffnessCurve):
                 value = {"positions": list(value.positions), "values": list(value.values)}
             elif isinstance(value, Mapping):
-                value = {k: dict(v) for k, v in value.items()}
+                value = {k: dict(sorted(v.items())) for k, v in sorted(value.items())}
             out[f.name] = value
         return out
+
+
+def parameters_from_dict(data: Mapping[str, Any]) -> Parameters:
+    """Inverse of :meth:`Parameters.to_dict` (used to ship a set to workers)."""
+    values = dict(data)
+    for key in ("stiffness_curve_sp", "stiffness_curve_rp"):
+        if isinstance(values.get(key), Mapping):
+            values[key] = StiffnessCurve(**values[key])
+    return Parameters(**values)
 
 
 def _suggest(name: str, valid: set[str] | list[str]) -> str:

@@ -48,3 +48,43 @@ def model_summary(model: PlanetaryModel) -> str:
     lines += [_row(f"{mesh} ({'in contact' if state.contact[mesh] else 'in the gap'})",
                    f"{state.beyond_backlash[mesh]:+.5f}") for mesh in model.mesh_names]
     return "\n".join(lines)
+
+
+def model_info(params: Parameters) -> dict:
+    """JSON-able model data for the report (stored in the run's manifest, so
+    rendering never re-assembles the model)."""
+    import dataclasses
+
+    from .parameters import UNITS, load_set, set_metadata
+
+    model = PlanetaryModel(params)
+    try:
+        reference, metadata = load_set(params.name), set_metadata(params.name)
+    except ValueError:
+        reference, metadata = sun_hu_2003(), set_metadata("sun_hu_2003")
+    rows = []
+    for f in dataclasses.fields(params):
+        if f.name == "name":
+            continue
+        value = getattr(params, f.name)
+        shown = value if not isinstance(value, (dict,)) else dict(value)
+        if f.name == "per_mesh":
+            shown = {k: dict(v) for k, v in value.items()}
+        rows.append({
+            "name": f.name,
+            "value": repr(shown) if not isinstance(shown, (int, float, str)) else shown,
+            "unit": UNITS.get(f.name, ""),
+            "source": metadata.get(f.name, {}).get("source", "model choice (MODEL.md)"),
+            "overridden": getattr(reference, f.name) != value,
+        })
+    derived = {k: v for k, v in model.derived.items() if isinstance(v, float)}
+    state = model.static_state()
+    return {
+        "parameters": rows,
+        "derived": derived,
+        "omega_n": model.omega_n,
+        "b_c": params.b_c,
+        "natural_frequencies": model.natural_frequencies().tolist(),
+        "static": state.outputs,
+        "beyond_backlash": state.beyond_backlash,
+    }

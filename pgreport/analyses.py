@@ -1,0 +1,184 @@
+"""What is computed for one case: model data, the linear response, the HBM
+branch and the optional integrator validation.
+
+:func:`compute_case` is a plain function of plain data (picklable), so the
+same code runs in-process, in a local process pool and on Dask workers.  A
+sub-analysis that fails is recorded with its reason; the others go on.
+"""
+from __future__ import annotations
+
+import time
+import traceback
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from .models import PlanetaryModel
+from .parameters import parameters_from_dict
+
+__all__ = ["compute_case"]
+
+Progress = Callable[[str, int], None]  # (analysis, points done so far)
+
+
+def _model_data(model: PlanetaryModel) -> dict[str, Any]:
+    state = model.static_state()
+    return {
+        "omega_n": model.omega_n,
+        "natural_frequencies": model.natural_frequencies(),
+        "output_names": np.asarray(model.output_names, dtype=object),
+        "mesh_names": np.asarray(model.mesh_names, dtype=object),
+        "static": {name: float(v) for name, v in state.outputs.items()},
+        "beyond_backlash": {name: float(v) for name, v in state.beyond_backlash.items()},
+    }
+
+
+def _linear(model: PlanetaryModel, settings: dict[str, Any]) -> dict[str, Any]:
+    lo, hi = settings["hbm"]["omega_range"]
+    omega = np.linspace(lo, hi, settings["linear"]["points"])
+    amplitude = model.linear_amplitude(omega)
+    return {"omega": omega, "amplitude": {k: np.asarray(v) for k, v in amplitude.items()}}
+
+
+def _per_name(mapping: Any) -> dict[str, np.ndarray]:
+    return {str(k): np.asarray(v) for k, v in dict(mapping).items()}
+
+
+def _branch_data(branch: Any) -> dict[str, Any]:
+    folds = list(getattr(branch, "folds", []))
+    data: dict[str, Any] = {
+        "omega": np.asarray(branch.omega),
+        "stable": np.asarray(branch.stable, dtype=bool),
+        "amplitude": _per_name(branch.amplitude),
+        "peak_to_peak": _per_name(branch.peak_to_peak),
+        "mean": _per_name(branch.mean),
+        "regime": {k: np.asarray(v, dtype=object) for k, v in dict(branch.regime).items()},
+        "folds": {
+            "omega": np.array([f.omega for f in folds], dtype=float),
+            "kind": np.array([f.kind for f in folds], dtype=object),
+            "index": np.array([getattr(f, "index", -1) for f in folds], dtype=int),
+        },
+    }
+    for attr in ("amplitude_before", "amplitude_after"):
+        per_output: dict[str, list[float]] = {}
+        for f in folds:
+            for name, value in dict(getattr(f, attr)).items():
+                per_output.setdefault(str(name), []).append(float(value))
+        data["folds"][attr] = {k: np.asarray(v) for k, v in per_output.items()}
+    for counter in ("points", "iterations", "wall_time_s", "stop_reason"):
+        if hasattr(branch, counter):
+            value = getattr(branch, counter)
+            data[counter] = value if isinstance(value, str) else float(value)
+    return data
+
+
+def _hbm(model: PlanetaryModel, settings: dict[str, Any], progress: Progress | None) -> dict[str, Any]:
+    from . import hbm
+
+    s = settings["hbm"]
+    options = {k: s[k] for k in ("samples", "initial_step", "max_step", "max_points", "method") if s.get(k) is not None}
+    callback = (lambda n: progress("hbm", n)) if progress else None
+    branch = hbm.continuation(model, omega_range=tuple(s["omega_range"]), harmonics=s["harmonics"],
+                              progress=callback, **options)
+    return _branch_data(branch)
+
+
+def _steady_data(results: list[Any], omegas: np.ndarray) -> dict[str, Any]:
+    names = list(results[0].amplitude) if results else []
+    meshes = list(results[0].regime) if results else []
+    return {
+        "omega": omegas,
+        "amplitude": {n: np.array([r.amplitude[n] for r in results]) for n in names},
+        "peak_to_peak": {n: np.array([r.peak_to_peak[n] for r in results]) for n in names},
+        "periodic": np.array([bool(r.periodic) for r in results]),
+        "period_multiple": np.array([int(r.period_multiple) for r in results]),
+        "regime": {m: np.array([r.regime[m] for r in results], dtype=object) for m in meshes},
+    }
+
+
+def _integrator(model: PlanetaryModel, settings: dict[str, Any], validation: dict[str, Any],
+                progress: Progress | None) -> dict[str, Any]:
+    from . import integrate
+
+    tol = settings["integrator"]
+    out: dict[str, Any] = {}
+    omegas = np.asarray(validation.get("omegas") or [], dtype=float)
+    if omegas.size:
+        points = []
+        for k, w in enumerate(omegas):
+            points.append(integrate.steady_state(model, float(w), rtol=tol["rtol"], atol=tol["atol"]))
+            if progress:
+                progress("integrator", k + 1)
+        out["points"] = _steady_data(points, omegas)
+    sweep_spec = validation.get("sweep")
+    if sweep_spec:
+        lo, hi = sweep_spec.get("omega_range") or settings["hbm"]["omega_range"]
+        grid = np.linspace(lo, hi, sweep_spec["points"])
+        for direction in ("up", "down"):
+            sweep = integrate.sweep(model, grid if direction == "up" else grid[::-1], direction=direction,
+                                    rtol=tol["rtol"], atol=tol["atol"])
+            out[f"sweep_{direction}"] = {
+                "omega": np.asarray(sweep.omega),
+                "amplitude": _per_name(sweep.amplitude),
+                "peak_to_peak": _per_name(sweep.peak_to_peak),
+                "periodic": np.asarray(sweep.periodic, dtype=bool),
+                "period_multiple": np.asarray(sweep.period_multiple, dtype=int),
+            }
+    return out
+
+
+def compute_case(payload: dict[str, Any], progress: Progress | None = None) -> tuple[dict[str, Any], dict[str, Any]]:
+    """(attrs, data) of one case; never raises for a solver failure."""
+    started = time.perf_counter()
+    settings = payload["settings"]
+    failures: dict[str, str] = {}
+    timings: dict[str, float] = {}
+    data: dict[str, Any] = {}
+    try:
+        model = PlanetaryModel(parameters_from_dict(payload["parameters"]))
+    except Exception as err:  # noqa: BLE001 - recorded, the study goes on
+        return _attrs(payload, "failed", f"model: {err}", started, {}), {"failures": {"model": str(err)}}
+    steps: list[tuple[str, Callable[[], dict[str, Any]]]] = [
+        ("model", lambda: _model_data(model)),
+        ("linear", lambda: _linear(model, settings)),
+    ]
+    if settings["hbm"].get("enabled", True):
+        steps.append(("hbm", lambda: _hbm(model, settings, progress)))
+    validation = payload.get("validation")
+    if validation and (validation.get("omegas") or validation.get("sweep")):
+        steps.append(("integrator", lambda: _integrator(model, settings, validation, progress)))
+    for name, step in steps:
+        t0 = time.perf_counter()
+        try:
+            data[name] = step()
+        except Exception as err:  # noqa: BLE001 - recorded with its reason
+            failures[name] = f"{type(err).__name__}: {err}"
+            data.setdefault("tracebacks", {})[name] = traceback.format_exc(limit=5)
+        timings[name] = time.perf_counter() - t0
+    if failures:
+        data["failures"] = failures
+    status = "ok" if not failures else ("failed" if "model" in failures else "partial")
+    message = "; ".join(f"{k}: {v}" for k, v in failures.items())
+    data["timings"] = timings
+    return _attrs(payload, status, message, started, timings), data
+
+
+def _attrs(payload: dict[str, Any], status: str, message: str, started: float,
+           timings: dict[str, float]) -> dict[str, Any]:
+    from datetime import datetime, timezone
+
+    return {
+        "key": payload["key"],
+        "study": payload["study"],
+        "case_label": payload["label"],
+        "case_index": payload["index"],
+        "status": status,
+        "message": message,
+        "parameters": payload["parameters"],
+        "settings": payload["settings"],
+        "values": [list(v) for v in payload["values"]],
+        "versions": payload["versions"],
+        "created": datetime.now(timezone.utc).isoformat(timespec="seconds"),
+        "wall_time_s": time.perf_counter() - started,
+    }

@@ -1,0 +1,105 @@
+"""Parameter paths: how a study names the parameter it varies.
+
+- any scalar field of :class:`~pgreport.parameters.Parameters` (``zeta``,
+  ``T_h``, ``e_sp_a``, ``n``, ...), in its SI unit;
+- ``per_mesh.<mesh>.<field>`` for one mesh (fields of ``MESH_FIELDS``);
+- derived, dimensionless shortcuts of the paper: ``khat`` (stiffness ratio
+  k_a / k_m of every mesh), ``khat_sp``, ``khat_rp`` (one family),
+  ``khat.<mesh>`` (one mesh, e.g. ``khat.rp1`` for Fig. 7); ``e`` (error
+  amplitude of every mesh in b_c units, Fig. 8), ``e_sp``, ``e_rp``.
+"""
+from __future__ import annotations
+
+import dataclasses
+import difflib
+from typing import Any
+
+from .parameters import MESH_FIELDS, UNITS, ParameterError, Parameters
+from .units import UnitError, to_si
+
+__all__ = ["apply", "describe", "unit_of", "valid_paths"]
+
+_DERIVED = {"khat": "1", "khat_sp": "1", "khat_rp": "1", "e": "1", "e_sp": "1", "e_rp": "1"}
+_INTEGER = {"n", "z_s", "z_p", "z_r"}
+
+
+def _scalar_fields() -> list[str]:
+    return [f.name for f in dataclasses.fields(Parameters) if f.name in UNITS]
+
+
+def valid_paths(params: Parameters) -> list[str]:
+    meshes = params.mesh_names
+    return (_scalar_fields() + list(_DERIVED) + [f"khat.{m}" for m in meshes]
+            + [f"per_mesh.{m}.{f}" for m in meshes for f in MESH_FIELDS])
+
+
+def _unknown(path: str, params: Parameters) -> ParameterError:
+    close = difflib.get_close_matches(path, valid_paths(params), n=3)
+    hint = f" (did you mean {', '.join(close)}?)" if close else ""
+    return ParameterError(path, f"unknown parameter path{hint}")
+
+
+def unit_of(path: str, params: Parameters) -> str:
+    """SI unit of the value a path takes; raises for an unknown path."""
+    if path in UNITS and path in _scalar_fields():
+        return UNITS[path]
+    if path in _DERIVED:
+        return _DERIVED[path]
+    parts = path.split(".")
+    if len(parts) == 2 and parts[0] == "khat" and parts[1] in params.mesh_names:
+        return "1"
+    if len(parts) == 3 and parts[0] == "per_mesh" and parts[1] in params.mesh_names and parts[2] in MESH_FIELDS:
+        return MESH_FIELDS[parts[2]]
+    raise _unknown(path, params)
+
+
+def _with_mesh(params: Parameters, mesh: str, field: str, value: float) -> Parameters:
+    per_mesh = {k: dict(v) for k, v in params.per_mesh.items()}
+    per_mesh.setdefault(mesh, {})[field] = value
+    return params.replace(per_mesh=per_mesh)
+
+
+def apply(params: Parameters, path: str, raw: Any) -> Parameters:
+    """A new parameter set with ``path`` set to ``raw`` (number = SI, or a
+    string with units).  Errors are ParameterError naming the path."""
+    unit = unit_of(path, params)
+    try:
+        value = to_si(raw, unit)
+    except UnitError as err:
+        raise ParameterError(path, str(err)) from None
+    if path in _INTEGER:
+        if value != int(value):
+            raise ParameterError(path, f"must be an integer (got {raw!r})")
+        return params.replace(**{path: int(value)})
+    if path in _scalar_fields():
+        return params.replace(**{path: value})
+    if path in ("khat", "khat_sp", "khat_rp"):
+        if not 0.0 <= value < 1.0:
+            raise ParameterError(path, f"stiffness ratio must be in [0, 1) (got {value})")
+        families = ["sp", "rp"] if path == "khat" else [path[-2:]]
+        changes = {f"k_{f}_a": value * getattr(params, f"k_{f}_m") for f in families}
+        return params.replace(**changes)
+    if path in ("e", "e_sp", "e_rp"):
+        if value < 0:
+            raise ParameterError(path, f"error amplitude must be >= 0 (got {value})")
+        families = ["sp", "rp"] if path == "e" else [path[-2:]]
+        return params.replace(**{f"e_{f}_a": value * params.b_c for f in families})
+    kind, mesh, *rest = path.split(".")
+    if kind == "khat":
+        if not 0.0 <= value < 1.0:
+            raise ParameterError(path, f"stiffness ratio must be in [0, 1) (got {value})")
+        k_m = params.mesh_value(mesh, "k_m")
+        assert k_m is not None
+        return _with_mesh(params, mesh, "k_a", value * k_m)
+    return _with_mesh(params, mesh, rest[0], value)
+
+
+def describe(path: str) -> str:
+    """A label for figures and tables."""
+    labels = {"khat": "k̂ (all meshes)", "khat_sp": "k̂ (sun–planet)", "khat_rp": "k̂ (ring–planet)",
+              "e": "e (b_c units)", "e_sp": "e_sp (b_c units)", "e_rp": "e_rp (b_c units)"}
+    if path in labels:
+        return labels[path]
+    if path.startswith("khat."):
+        return f"k̂ of {path.split('.', 1)[1]}"
+    return path

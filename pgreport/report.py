@@ -1,0 +1,150 @@
+"""Rendering a report from stored results: OUT/index.html (self-contained,
+figures embedded as SVG), OUT/report.pdf (WeasyPrint, from the same HTML),
+and the data behind every figure and table as CSV in OUT/data/."""
+from __future__ import annotations
+
+import base64
+import csv
+import io
+import os
+import tempfile
+from datetime import datetime, timezone
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import jinja2
+
+from . import __version__
+from .figures import frequency_response, response_map
+from .paths import describe
+from .results import StudyResults, load_results
+from .tables import jump_table, validation_table
+
+__all__ = ["render_report"]
+
+
+def _templates_dir() -> Path:
+    installed = resources.files("pgreport") / "templates"
+    if installed.is_dir():
+        return Path(str(installed))
+    return Path(__file__).resolve().parent.parent / "templates"  # source checkout
+
+
+def _environment() -> jinja2.Environment:
+    env = jinja2.Environment(loader=jinja2.FileSystemLoader(_templates_dir()),
+                             autoescape=jinja2.select_autoescape(["html", "j2"], default=True),
+                             undefined=jinja2.StrictUndefined)
+    env.filters["num"] = _num
+    return env
+
+
+def _num(value: Any, digits: int = 4) -> str:
+    if value is None or value == "":
+        return "–"
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, (int, float)):
+        if value != value:  # NaN
+            return "–"
+        return f"{value:.{digits}g}"
+    return str(value)
+
+
+def _atomic_write(path: Path, data: bytes) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
+    with os.fdopen(fd, "wb") as fh:
+        fh.write(data)
+    os.replace(tmp, path)
+
+
+def _write_csv(path: Path, rows: list[dict[str, Any]]) -> None:
+    columns: list[str] = []
+    for row in rows:
+        columns += [k for k in row if k not in columns]
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=columns or ["empty"])
+    writer.writeheader()
+    writer.writerows(rows)
+    _atomic_write(path, buffer.getvalue().encode())
+
+
+def _data_uri(svg: str) -> str:
+    return "data:image/svg+xml;base64," + base64.b64encode(svg.encode()).decode()
+
+
+def _study_sections(results: StudyResults, out: Path) -> list[dict[str, Any]]:
+    spec = results.manifest["spec"]
+    sections = []
+    for study in spec["studies"]:
+        name = study["name"]
+        cases = [c for c in results.study(name) if c.data]
+        outputs = study.get("outputs") or spec["outputs"]
+        figures = []
+        for output in outputs:
+            svg, rows = frequency_response(cases, output, f"{name}: {output}")
+            csv_name = f"data/{name}_{output}_response.csv"
+            _write_csv(out / csv_name, rows)
+            figures.append({"title": f"Frequency response of {output}", "uri": _data_uri(svg), "csv": csv_name})
+        if study.get("grid"):
+            x_path, y_path = list(study["grid"])
+            svg, rows = response_map(cases, outputs[0], x_path, y_path)
+            csv_name = f"data/{name}_{outputs[0]}_map.csv"
+            _write_csv(out / csv_name, rows)
+            figures.append({"title": f"Peak {outputs[0]} over Ω × {y_path}", "uri": _data_uri(svg), "csv": csv_name})
+        jumps = jump_table(cases, outputs)
+        _write_csv(out / f"data/{name}_jumps.csv", jumps)
+        validation = validation_table(cases, outputs)
+        if validation:
+            _write_csv(out / f"data/{name}_validation.csv", validation)
+        paths = list(study["grid"]) if study.get("grid") else ([study["parameter"]] if study.get("parameter") else [])
+        sections.append({
+            "name": name, "title": study.get("title") or name,
+            "parameter": ", ".join(describe(p) for p in paths) or "base model",
+            "paths": paths, "figures": figures, "jumps": jumps,
+            "jumps_csv": f"data/{name}_jumps.csv", "validation": validation,
+            "validation_csv": f"data/{name}_validation.csv" if validation else None,
+            "cases": [{"label": c.label, "status": c.status, "wall": c.attrs.get("wall_time_s")}
+                      for c in results.study(name)],
+        })
+    return sections
+
+
+def _problems(results: StudyResults) -> list[dict[str, str]]:
+    problems = []
+    for c in results.cases:
+        if c.status != "ok":
+            problems.append({"case": f"{c.study} / {c.label}", "status": c.status,
+                             "message": c.message or "not computed (run interrupted?)"})
+    return problems
+
+
+def render_report(out: str | Path, pdf: bool = True) -> dict[str, Path]:
+    """Render OUT/index.html (+ OUT/report.pdf) from stored results."""
+    out = Path(out)
+    results = load_results(out)
+    spec = results.manifest["spec"]
+    sections = _study_sections(results, out)
+    wall = sum(float(c.attrs.get("wall_time_s", 0.0)) for c in results.cases)
+    context = {
+        "title": spec["report"].get("title") or spec["name"],
+        "study": spec,
+        "manifest": results.manifest,
+        "generated": datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+        "version": __version__,
+        "sections": sections,
+        "problems": _problems(results),
+        "total_wall_time": wall,
+        "num_cases": len(results.cases),
+        "model": results.manifest.get("model", {}),
+    }
+    html = _environment().get_template("report.html.j2").render(**context)
+    written = {"html": out / "index.html"}
+    _atomic_write(written["html"], html.encode())
+    if pdf:
+        from weasyprint import HTML
+
+        written["pdf"] = out / "report.pdf"
+        _atomic_write(written["pdf"], HTML(string=html, base_url=str(out)).write_pdf())
+    return written

@@ -1,0 +1,105 @@
+"""Reading stored results back: records per case, and tables for pandas or
+xarray.  Everything here only reads OUT/ (the report never recomputes)."""
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .store import case_path, is_complete, read_case
+
+__all__ = ["CaseRecord", "StudyResults", "load_results", "MANIFEST"]
+
+MANIFEST = "study.json"
+
+
+@dataclass
+class CaseRecord:
+    study: str
+    index: int
+    label: str
+    values: list[tuple[str, Any]]
+    key: str
+    attrs: dict[str, Any] = field(default_factory=dict)
+    data: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def status(self) -> str:
+        return str(self.attrs.get("status", "missing"))
+
+    @property
+    def message(self) -> str:
+        return str(self.attrs.get("message", ""))
+
+    def value(self, path: str) -> Any:
+        return dict(self.values).get(path)
+
+
+@dataclass
+class StudyResults:
+    """All stored cases of a study run (manifest + case files)."""
+
+    out: Path
+    manifest: dict[str, Any]
+    cases: list[CaseRecord]
+
+    @property
+    def name(self) -> str:
+        return str(self.manifest["name"])
+
+    def study(self, name: str) -> list[CaseRecord]:
+        return [c for c in self.cases if c.study == name]
+
+    def to_dataframe(self, analysis: str = "hbm"):
+        """Long table: one row per (case, point, output)."""
+        import pandas as pd
+
+        rows = []
+        for case in self.cases:
+            block = case.data.get(analysis)
+            if not block or "omega" not in block:
+                continue
+            omega = np.asarray(block["omega"])
+            stable = np.asarray(block.get("stable", np.ones_like(omega, dtype=bool)))
+            for name, amp in block.get("amplitude", {}).items():
+                for k in range(omega.size):
+                    rows.append({"study": case.study, "case": case.label, "key": case.key,
+                                 **{p: v for p, v in case.values}, "point": k,
+                                 "omega": float(omega[k]), "output": name,
+                                 "amplitude": float(np.asarray(amp)[k]),
+                                 "stable": bool(stable[k]) if stable.size == omega.size else True})
+        return pd.DataFrame(rows)
+
+    def to_xarray(self, analysis: str = "linear"):
+        """A Dataset of amplitudes on a common Omega grid (analysis 'linear'),
+        dims (case, omega), one variable per output."""
+        import xarray as xr
+
+        cases = [c for c in self.cases if analysis in c.data]
+        if not cases:
+            return xr.Dataset()
+        omega = np.asarray(cases[0].data[analysis]["omega"])
+        names = list(cases[0].data[analysis]["amplitude"])
+        variables = {n: (("case", "omega"), np.array([c.data[analysis]["amplitude"][n] for c in cases]))
+                     for n in names}
+        return xr.Dataset(variables, coords={"omega": omega, "case": [f"{c.study}/{c.label}" for c in cases]})
+
+
+def load_results(out: str | Path) -> StudyResults:
+    """Read OUT/study.json and every stored case it lists."""
+    out = Path(out)
+    manifest = json.loads((out / MANIFEST).read_text())
+    records = []
+    for entry in manifest["cases"]:
+        path = case_path(out, entry["study"], entry["key"])
+        record = CaseRecord(entry["study"], entry["index"], entry["label"],
+                            [tuple(v) for v in entry["values"]], entry["key"])
+        if is_complete(path):
+            stored = read_case(path)
+            record.attrs = stored.pop("attrs")
+            record.data = stored
+        records.append(record)
+    return StudyResults(out, manifest, records)

@@ -1,0 +1,104 @@
+"""Safe YAML loading that remembers where every value came from.
+
+Validation errors carry a path such as ("studies", 0, "values"); this module
+maps it back to the line of the study file, and rejects duplicate keys
+(which PyYAML would silently collapse).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+__all__ = ["SourceMap", "StudyInputError", "load_yaml"]
+
+PathKey = tuple[Any, ...]
+
+
+class StudyInputError(ValueError):
+    """Bad study input: ``.location`` is "file:line: field", ``.field`` the
+    dotted field path."""
+
+    def __init__(self, field_path: str, message: str, source: str = "", line: int | None = None) -> None:
+        where = source if source else "study"
+        if line is not None:
+            where += f":{line}"
+        super().__init__(f"{where}: {field_path or '(top level)'}: {message}")
+        self.field = field_path
+        self.line = line
+        self.source = source
+        self.detail = message
+
+
+@dataclass
+class SourceMap:
+    """Line numbers (1-based) of the nodes of a YAML document."""
+
+    source: str = ""
+    lines: dict[PathKey, int] = field(default_factory=dict)
+
+    def line_of(self, path: PathKey) -> int | None:
+        # The deepest node of the path that exists in the file.
+        for end in range(len(path), -1, -1):
+            line = self.lines.get(tuple(path[:end]))
+            if line is not None:
+                return line
+        return None
+
+    def error(self, path: PathKey, message: str) -> StudyInputError:
+        return StudyInputError(format_path(path), message, self.source, self.line_of(path))
+
+
+def format_path(path: PathKey) -> str:
+    out = ""
+    for key in path:
+        if isinstance(key, int):
+            out += f"[{key}]"
+        else:
+            out += ("." if out else "") + str(key)
+    return out
+
+
+def _walk(node: yaml.Node, path: PathKey, smap: SourceMap) -> None:
+    smap.lines.setdefault(path, node.start_mark.line + 1)
+    if isinstance(node, yaml.MappingNode):
+        seen: set[Any] = set()
+        for key_node, value_node in node.value:
+            key = key_node.value
+            if key in seen:
+                raise smap.error(path + (key,), f"duplicate key {key!r} "
+                                 f"(also on line {smap.lines[path + (key,)]})")
+            seen.add(key)
+            smap.lines[path + (key,)] = key_node.start_mark.line + 1
+            _walk(value_node, path + (key,), smap)
+    elif isinstance(node, yaml.SequenceNode):
+        for index, item in enumerate(node.value):
+            _walk(item, path + (index,), smap)
+
+
+def load_yaml(text: str, source: str = "") -> tuple[Any, SourceMap]:
+    """(data, source map) of a YAML document; errors are StudyInputError."""
+    smap = SourceMap(source=source)
+    try:
+        node = yaml.compose(text, Loader=yaml.SafeLoader)
+        if node is not None:
+            _walk(node, (), smap)
+        data = yaml.safe_load(text)
+    except yaml.MarkedYAMLError as err:
+        mark = err.problem_mark or err.context_mark
+        line = mark.line + 1 if mark is not None else None
+        raise StudyInputError("", f"YAML syntax error: {err.problem or err}", source, line) from None
+    except yaml.YAMLError as err:
+        raise StudyInputError("", f"YAML error: {err}", source) from None
+    return data, smap
+
+
+def read_yaml_file(path: str | Path) -> tuple[Any, SourceMap]:
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as err:
+        raise StudyInputError("", f"cannot read study file: {err}", str(p)) from None
+    return load_yaml(text, str(p))
