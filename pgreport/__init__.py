@@ -12,6 +12,7 @@ from __future__ import annotations
 from importlib.metadata import PackageNotFoundError, version
 
 from . import parameters
+from .api import figures, load_study, run, study_from_dict
 from .models import GearPairModel, Model, PlanetaryModel, StaticState
 from .parameters import ParameterError, Parameters
 
@@ -28,5 +29,9 @@ __all__ = [
     "PlanetaryModel",
     "StaticState",
     "__version__",
+    "figures",
+    "load_study",
     "parameters",
+    "run",
+    "study_from_dict",
 ]

@@ -1,0 +1,28 @@
+"""The Python API for custom studies: the same study object as the YAML
+file, built in code, run, and read back as pandas/xarray.
+
+>>> study = study_from_dict({"name": "demo", "studies": [{"name": "base"}]})
+>>> results = run(study, out="demo-report")          # doctest: +SKIP
+>>> results.to_dataframe("hbm")                       # doctest: +SKIP
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+from . import figures
+from .results import StudyResults
+from .study import Study, load_study, study_from_dict
+
+__all__ = ["figures", "load_study", "run", "study_from_dict"]
+
+
+def run(study: Study, out: str | Path | None = None, jobs: int | None = None,
+        scheduler: str | None = None, progress: bool = True, report: bool = True) -> StudyResults:
+    """Run (or resume) a study, render its report, return the results."""
+    from .report import render_report
+    from .runner import run_study
+
+    results = run_study(study, out, jobs=jobs, scheduler=scheduler, progress=progress)
+    if report:
+        render_report(results.out, pdf=study.spec.report.pdf)
+    return results

@@ -1,0 +1,184 @@
+"""End-to-end studies: CLI run, stored results readable without pgreport,
+CSVs equal to stored data, reuse, render without recomputing, resume after
+SIGKILL, failures recorded, Dask, Python API."""
+from __future__ import annotations
+
+import csv
+import os
+import signal
+import subprocess
+import time
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+import yaml
+
+import pgreport as pg
+from pgreport import analyses
+from pgreport.results import load_results
+from pgreport.runner import run_study
+from pgreport.study import load_study
+from study_helpers import PGREPORT, run_cli, small_study
+
+
+def _case_files(out: Path) -> dict[str, float]:
+    return {str(p.relative_to(out)): p.stat().st_mtime_ns for p in (out / "results").rglob("*.h5")}
+
+
+@pytest.fixture(scope="module")
+def finished_run(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("run")
+    path = small_study(tmp)
+    r = run_cli("run", str(path), "--jobs", "2")
+    assert r.returncode == 0, r.stderr
+    return tmp / "out", r
+
+
+def test_run_writes_report_results_and_csv(finished_run):
+    out, r = finished_run
+    assert f"report: {(out / 'index.html').resolve()}" in r.stdout
+    assert (out / "index.html").stat().st_size > 10_000
+    assert (out / "report.pdf").read_bytes()[:5] == b"%PDF-"
+    files = _case_files(out)
+    assert len(files) == 6  # 2 error cases + 2 x 2 grid cases
+
+
+def test_results_are_readable_with_h5py_alone(finished_run):
+    out, _ = finished_run
+    path = next((out / "results" / "error").glob("*.h5"))
+    with h5py.File(path, "r") as f:
+        assert f.attrs["format"] == "pgreport-case/1"
+        assert f.attrs["status"] == "ok"
+        assert "parameters" in f.attrs and "versions" in f.attrs and "wall_time_s" in f.attrs
+        omega = f["linear/omega"][()]
+        amp = f["linear/amplitude/X_sd1"][()]
+        assert omega.shape == amp.shape == (60,)
+        assert f["model/natural_frequencies"].shape == (8,)
+
+
+def test_csv_equals_stored_data(finished_run):
+    out, _ = finished_run
+    results = load_results(out)
+    with (out / "data" / "error_X_sd1_response.csv").open() as fh:
+        rows = list(csv.DictReader(fh))
+    for case in results.study("error"):
+        mine = [r for r in rows if r["case"] == case.label and r["source"] == "linear"]
+        np.testing.assert_allclose([float(r["amplitude"]) for r in mine],
+                                   case.data["linear"]["amplitude"]["X_sd1"], rtol=1e-12)
+
+
+def test_linear_amplitudes_scale_with_error(finished_run):
+    """The linear response is proportional to e: e = 2 gives 10x e = 0.2."""
+    out, _ = finished_run
+    cases = {c.value("e"): c for c in load_results(out).study("error")}
+    np.testing.assert_allclose(cases[2.0].data["linear"]["amplitude"]["X_sd1"],
+                               10 * cases[0.2].data["linear"]["amplitude"]["X_sd1"], rtol=1e-9)
+
+
+def test_rerun_reuses_and_render_does_not_recompute(finished_run, tmp_path):
+    out, _ = finished_run
+    before = _case_files(out)
+    r = run_cli("run", str(out.parent / "study.yaml"), "-q")
+    assert r.returncode == 0, r.stderr
+    assert _case_files(out) == before
+    (out / "index.html").unlink()
+    r = run_cli("render", str(out), "--no-pdf")
+    assert r.returncode == 0, r.stderr
+    assert (out / "index.html").exists() and _case_files(out) == before
+
+
+def _slow_study(tmp_path: Path, name: str) -> Path:
+    # Each case evaluates a fine linear grid (~1 s), long enough to kill mid-run.
+    return small_study(tmp_path, name=name, solver={"hbm": {"enabled": False}, "linear": {"points": 40000}},
+                       studies=[{"name": "zeta", "parameter": "zeta", "values": [0.01, 0.02, 0.03, 0.04, 0.05]}])
+
+
+def _stored(out: Path) -> dict[str, dict]:
+    res = load_results(out)
+    return {c.key: c.data for c in res.cases}
+
+
+def test_resume_after_sigkill_recomputes_only_unfinished(tmp_path):
+    path = _slow_study(tmp_path, "resume")
+    out = tmp_path / "out"
+    proc = subprocess.Popen([str(PGREPORT), "run", str(path), "--jobs", "1", "-q", "--no-pdf"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 120
+    while time.time() < deadline and len(list((out / "results").rglob("*.h5"))) < 2:
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    finished = _case_files(out)
+    assert 2 <= len(finished) < 5, "the kill must land mid-run"
+    r = run_cli("run", str(path), "--jobs", "1", "-q", "--no-pdf")
+    assert r.returncode == 0, r.stderr
+    after = _case_files(out)
+    assert len(after) == 5
+    assert all(after[k] == v for k, v in finished.items())  # finished cases untouched
+    assert not list((out / "results").rglob("*.partial"))
+    # Identical to an uninterrupted run.
+    clean = tmp_path / "clean"
+    clean.mkdir()
+    reference = _slow_study(clean, "resume")
+    assert run_cli("run", str(reference), "-q", "--no-pdf", "--jobs", "1").returncode == 0
+    a, b = _stored(out), _stored(clean / "out")
+    assert a.keys() == b.keys()
+    for key in a:
+        np.testing.assert_array_equal(a[key]["linear"]["amplitude"]["X_sd1"],
+                                      b[key]["linear"]["amplitude"]["X_sd1"])
+
+
+def test_failing_case_is_recorded_and_the_study_goes_on(tmp_path, monkeypatch):
+    path = small_study(tmp_path)
+    study = load_study(path)
+    real = analyses._linear
+
+    def sometimes_failing(model, settings):
+        if model.params.e_sp_a > 1e-5 and model.params.k_rp_a == 0.47e8:  # the e = 2 case only
+            raise RuntimeError("injected solver failure")
+        return real(model, settings)
+
+    monkeypatch.setattr(analyses, "_linear", sometimes_failing)
+    results = run_study(study, tmp_path / "out", jobs=1, progress=False)
+    status = {c.label: c.status for c in results.study("error")}
+    assert status == {"e=0.2": "ok", "e=2.0": "partial"}
+    failed = next(c for c in results.study("error") if c.status != "ok")
+    assert "injected solver failure" in failed.message
+    assert all(c.status == "ok" for c in results.study("grid"))
+    from pgreport.report import render_report
+
+    html = render_report(tmp_path / "out", pdf=False)["html"].read_text()
+    assert "injected solver failure" in html
+
+
+def test_dask_local_cluster_gives_the_same_results(tmp_path):
+    distributed = pytest.importorskip("distributed")
+    path = small_study(tmp_path)
+    study = load_study(path)
+    local = run_study(study, tmp_path / "local", jobs=1, progress=False)
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster:
+        remote = run_study(study, tmp_path / "dask", scheduler=cluster.scheduler_address, progress=False)
+    assert [c.key for c in local.cases] == [c.key for c in remote.cases]
+    for a, b in zip(local.cases, remote.cases):
+        assert b.status == "ok"
+        np.testing.assert_array_equal(a.data["linear"]["amplitude"]["X_sd1"], b.data["linear"]["amplitude"]["X_sd1"])
+
+
+def test_python_api_builds_runs_and_tabulates(tmp_path):
+    study = pg.study_from_dict({
+        "name": "api",
+        "solver": {"hbm": {"enabled": False}, "linear": {"points": 30}},
+        "outputs": ["X_sd1"],
+        "studies": [{"name": "load", "parameter": "T_h", "values": ["50 N m", 100]}],
+        "report": {"output": str(tmp_path / "api")},
+    })
+    results = pg.run(study, jobs=1, progress=False)
+    ds = results.to_xarray("linear")
+    assert ds["X_sd1"].shape == (2, 30)
+    df = results.to_dataframe("linear")
+    assert set(df["case"]) == {"T_h=50 N m", "T_h=100.0"}
+    svg, rows = pg.figures.frequency_response(results.study("load"), "X_sd1")
+    assert svg.startswith("<svg") and len(rows) == 60
