@@ -17,10 +17,12 @@ from typing import Any
 from .parameters import MESH_FIELDS, UNITS, ParameterError, Parameters
 from .units import UnitError, to_si
 
-__all__ = ["apply", "describe", "unit_of", "valid_paths"]
+__all__ = ["apply", "apply_many", "describe", "unit_of", "valid_paths"]
 
 _DERIVED = {"khat": "1", "khat_sp": "1", "khat_rp": "1", "e": "1", "e_sp": "1", "e_rp": "1"}
 _INTEGER = {"n", "z_s", "z_p", "z_r"}
+#: Parameters that take one of a few names instead of a number.
+_CHOICES = {"mesh_phasing": ("in_phase", "tooth_counts"), "damping_rule": ("harmonic_mass",)}
 
 
 def _scalar_fields() -> list[str]:
@@ -29,7 +31,7 @@ def _scalar_fields() -> list[str]:
 
 def valid_paths(params: Parameters) -> list[str]:
     meshes = params.mesh_names
-    return (_scalar_fields() + list(_DERIVED) + [f"khat.{m}" for m in meshes]
+    return (_scalar_fields() + list(_CHOICES) + list(_DERIVED) + [f"khat.{m}" for m in meshes]
             + [f"per_mesh.{m}.{f}" for m in meshes for f in MESH_FIELDS])
 
 
@@ -43,6 +45,8 @@ def unit_of(path: str, params: Parameters) -> str:
     """SI unit of the value a path takes; raises for an unknown path."""
     if path in UNITS and path in _scalar_fields():
         return UNITS[path]
+    if path in _CHOICES:
+        return "choice"
     if path in _DERIVED:
         return _DERIVED[path]
     parts = path.split(".")
@@ -63,6 +67,10 @@ def apply(params: Parameters, path: str, raw: Any) -> Parameters:
     """A new parameter set with ``path`` set to ``raw`` (number = SI, or a
     string with units).  Errors are ParameterError naming the path."""
     unit = unit_of(path, params)
+    if unit == "choice":
+        if raw not in _CHOICES[path]:
+            raise ParameterError(path, f"must be one of {', '.join(_CHOICES[path])} (got {raw!r})")
+        return params.replace(**{path: raw})
     try:
         value = to_si(raw, unit)
     except UnitError as err:
@@ -92,6 +100,37 @@ def apply(params: Parameters, path: str, raw: Any) -> Parameters:
         assert k_m is not None
         return _with_mesh(params, mesh, "k_a", value * k_m)
     return _with_mesh(params, mesh, rest[0], value)
+
+
+def apply_many(params: Parameters, items: list[tuple[str, Any]]) -> Parameters:
+    """Apply several paths as one change: plain fields together (so that
+    z_s and z_r may change at once), then the derived and per-mesh ones."""
+    plain: dict[str, Any] = {}
+    rest: list[tuple[str, Any]] = []
+    for path, raw in items:
+        if path in _scalar_fields() or path in _CHOICES:
+            unit = unit_of(path, params)
+            if unit == "choice":
+                if raw not in _CHOICES[path]:
+                    raise ParameterError(path, f"must be one of {', '.join(_CHOICES[path])} (got {raw!r})")
+                plain[path] = raw
+                continue
+            try:
+                value = to_si(raw, unit)
+            except UnitError as err:
+                raise ParameterError(path, str(err)) from None
+            if path in _INTEGER:
+                if value != int(value):
+                    raise ParameterError(path, f"must be an integer (got {raw!r})")
+                value = int(value)
+            plain[path] = value
+        else:
+            rest.append((path, raw))
+    if plain:
+        params = params.replace(**plain)
+    for path, raw in rest:
+        params = apply(params, path, raw)
+    return params
 
 
 def describe(path: str) -> str:

@@ -45,11 +45,10 @@ def _validation(study: Study, case: Case) -> dict[str, Any] | None:
 
 def case_payloads(study: Study) -> list[dict[str, Any]]:
     """Plain-data work items; ``key`` hashes everything the result depends on."""
-    settings = study.spec.solver.model_dump()
     versions = _versions()
     payloads = []
     for case in study.all_cases():
-        content = {"parameters": case.params.to_dict(), "settings": settings,
+        content = {"parameters": case.params.to_dict(), "settings": case.settings.model_dump(),
                    "validation": _validation(study, case),
                    "pgreport": versions["pgreport"], "schema": RESULTS_SCHEMA}
         key = hashlib.sha256(json.dumps(content, sort_keys=True, default=str).encode()).hexdigest()[:20]

@@ -112,6 +112,14 @@ class ValidationSpec(_Strict):
     sweep: SweepSpec | None = None
 
 
+class VariantSpec(_Strict):
+    """A named set of model overrides and solver settings (one curve each)."""
+
+    label: Annotated[str, Field(min_length=1, max_length=120)]
+    model: dict[str, Any] = {}
+    solver: dict[str, Any] = {}
+
+
 class StudySpec(_Strict):
     name: Annotated[str, Field(min_length=1, max_length=80, pattern=r"^[A-Za-z0-9_.\- ]+$")]
     title: str | None = None
@@ -120,6 +128,8 @@ class StudySpec(_Strict):
     range: RangeSpec | None = None
     grid: Annotated[dict[str, AxisSpec], Field(min_length=2, max_length=2)] | None = None
     outputs: Annotated[list[str], Field(min_length=1)] | None = None
+    variants: Annotated[list[VariantSpec], Field(min_length=1)] | None = None
+    solver: dict[str, Any] = {}
     validate_with_integrator: ValidationSpec | None = Field(default=None, alias="validate")
 
     @model_validator(mode="after")
@@ -165,12 +175,13 @@ class Case:
     index: int
     values: tuple[tuple[str, float | str], ...]  # (path, value as given)
     params: Parameters
+    settings: SolverSettings
+    variant: str = ""
 
     @property
     def label(self) -> str:
-        if not self.values:
-            return "base"
-        return ", ".join(f"{p}={v}" for p, v in self.values)
+        parts = ([self.variant] if self.variant else []) + [f"{p}={v}" for p, v in self.values]
+        return ", ".join(parts) or "base"
 
 
 @dataclass(frozen=True)
@@ -229,7 +240,7 @@ def _build(data: Any, smap: SourceMap) -> Study:
         if study.name in names:
             raise smap.error(("studies", i, "name"), f"duplicate study name {study.name!r}")
         names.add(study.name)
-        cases[study.name] = _expand(study, i, base, smap)
+        cases[study.name] = _expand(study, i, base, spec.solver, smap)
         _check_outputs(spec, study, i, cases[study.name], smap)
     _check_writable(spec.report.output, smap)
     return Study(spec=spec, base=base, cases=cases, source=smap.source)
@@ -271,13 +282,21 @@ def _base_parameters(spec: StudyFile, smap: SourceMap) -> Parameters:
         params = load_set(spec.model.parameter_set)
     except ParameterError as err:
         raise smap.error(("model", "parameter_set"), str(err).split(": ", 1)[1]) from None
-    for key, raw in _flatten_overrides(spec.model.overrides):
-        where = ("model", "overrides") + tuple(key.split(".")) if key.startswith("per_mesh.") else ("model", "overrides", key)
-        try:
-            params = paths.apply(params, key, raw)
-        except ParameterError as err:
-            raise smap.error(where, err.args[0].split(": ", 1)[-1]) from None
-    return params
+    return _overridden(params, spec.model.overrides, ("model", "overrides"), smap)
+
+
+def _overridden(params: Parameters, overrides: dict[str, Any], where: tuple[Any, ...],
+                smap: SourceMap) -> Parameters:
+    items = _flatten_overrides(overrides)
+    try:
+        return paths.apply_many(params, items)
+    except ParameterError as err:
+        key = err.parameter
+        if key.startswith("per_mesh."):
+            loc = where + tuple(key.split("."))
+        else:
+            loc = where + (key,)
+        raise smap.error(loc, err.args[0].split(": ", 1)[-1]) from None
 
 
 def _flatten_overrides(overrides: dict[str, Any]) -> list[tuple[str, Any]]:
@@ -314,7 +333,53 @@ def _axis_values(axis: AxisSpec | StudySpec, path: str, where: tuple[Any, ...],
     return [(float(f"{v:.12g}"), loc) for v in np.linspace(start, stop, r.num)]
 
 
-def _expand(study: StudySpec, i: int, base: Parameters, smap: SourceMap) -> list[Case]:
+def _merge(base: dict[str, Any], changes: dict[str, Any]) -> dict[str, Any]:
+    out = dict(base)
+    for key, value in changes.items():
+        out[key] = _merge(out[key], value) if isinstance(value, dict) and isinstance(out.get(key), dict) else value
+    return out
+
+
+def _settings(global_settings: SolverSettings, changes: list[tuple[tuple[Any, ...], dict[str, Any]]],
+              smap: SourceMap) -> SolverSettings:
+    merged = global_settings.model_dump()
+    for where, change in changes:
+        merged = _merge(merged, change)
+        try:
+            SolverSettings.model_validate(merged)
+        except ValidationError as err:
+            first = err.errors()[0]
+            loc = _clean_loc(tuple(first["loc"]), change)
+            raise smap.error(where + loc, _message(first)) from None
+    return SolverSettings.model_validate(merged)
+
+
+def _variants(study: StudySpec, i: int, base: Parameters, settings: SolverSettings,
+              smap: SourceMap) -> list[tuple[str, Parameters, SolverSettings]]:
+    where = ("studies", i)
+    study_settings = _settings(settings, [(where + ("solver",), study.solver)], smap)
+    if study.variants is None:
+        return [("", base, study_settings)]
+    out = []
+    for k, variant in enumerate(study.variants):
+        at = where + ("variants", k)
+        params = _overridden(base, variant.model, at + ("model",), smap)
+        out.append((variant.label, params, _settings(study_settings, [(at + ("solver",), variant.solver)], smap)))
+    return out
+
+
+def _expand(study: StudySpec, i: int, base: Parameters, settings: SolverSettings,
+            smap: SourceMap) -> list[Case]:
+    cases = []
+    for label, params, case_settings in _variants(study, i, base, settings, smap):
+        for case in _expand_axes(study, i, params, smap):
+            cases.append(Case(study=study.name, index=len(cases), values=case[0], params=case[1],
+                              settings=case_settings, variant=label))
+    return cases
+
+
+def _expand_axes(study: StudySpec, i: int, base: Parameters,
+                 smap: SourceMap) -> list[tuple[tuple[tuple[str, Any], ...], Parameters]]:
     where = ("studies", i)
     if study.grid is not None:
         axes = [(path, _axis_values(ax, path, where + ("grid", path), base, smap))
@@ -325,7 +390,7 @@ def _expand(study: StudySpec, i: int, base: Parameters, smap: SourceMap) -> list
         axes = []
     combos = itertools.product(*[[(path, v, loc) for v, loc in points] for path, points in axes])
     cases = []
-    for k, combo in enumerate(combos):
+    for combo in combos:
         params = base
         for path, value, loc in combo:
             try:
@@ -334,8 +399,7 @@ def _expand(study: StudySpec, i: int, base: Parameters, smap: SourceMap) -> list
                 if err.parameter == path and "unknown parameter path" in str(err):
                     loc = where + (("grid", path) if study.grid is not None else ("parameter",))
                 raise smap.error(loc, err.args[0]) from None
-        values = tuple((path, value) for path, value, _ in combo)
-        cases.append(Case(study=study.name, index=k, values=values, params=params))
+        cases.append((tuple((path, value) for path, value, _ in combo), params))
     return cases
 
 

@@ -69,6 +69,12 @@ CASES = [
      "studies[0].values[0]"),
     ("negative-validation-omega", _with(("studies", 0, "validate"), {"omegas": [-1.0]}),
      "studies[0].validate.omegas[0]"),
+    ("variant-bad-override", _with(("studies", 0), {"name": "v", "variants": [
+        {"label": "a", "model": {"z_s": 16}}]}), "studies[0].variants[0].model.z_s"),
+    ("variant-bad-solver", _with(("studies", 0), {"name": "v", "variants": [
+        {"label": "a", "solver": {"hbm": {"harmonics": -3}}}]}), "studies[0].variants[0].solver.hbm.harmonics"),
+    ("phasing-unknown-choice", _with(("model", "overrides"), {"mesh_phasing": "random"}),
+     "model.overrides.mesh_phasing"),
     ("output-path-unwritable", None, "report.output"),
 ]
 
@@ -112,6 +118,24 @@ def test_cli_subprocess_bad_input_has_no_traceback(tmp_path):
     r = run_cli("validate", str(path))
     assert r.returncode == 2
     assert "studies[0].values[0]" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_variants_combine_model_and_solver_changes(tmp_path):
+    from pgreport.study import study_from_dict
+
+    study = study_from_dict({"name": "v", "report": {"output": str(tmp_path / "o")}, "studies": [{
+        "name": "phasing", "parameter": "e", "values": [2, 4],
+        "solver": {"hbm": {"omega_range": [0.5, 1.5]}},
+        "variants": [{"label": "in phase", "model": {"z_s": 16, "z_r": 64}},
+                     {"label": "tooth counts", "model": {"z_s": 16, "z_r": 64, "mesh_phasing": "tooth_counts"},
+                      "solver": {"hbm": {"harmonics": 9}}}]}]})
+    cases = study.cases["phasing"]
+    assert [c.label for c in cases] == ["in phase, e=2.0", "in phase, e=4.0",
+                                        "tooth counts, e=2.0", "tooth counts, e=4.0"]
+    assert [c.settings.hbm.harmonics for c in cases] == [7, 7, 9, 9]
+    assert all(c.settings.hbm.omega_range == [0.5, 1.5] for c in cases)
+    assert cases[2].params.mesh_phasing == "tooth_counts" and cases[0].params.z_r == 64
+    assert cases[1].params.e_sp_a == pytest.approx(4 * cases[1].params.b_c)
 
 
 def test_valid_study_validates(capsys):
