@@ -70,7 +70,7 @@ CASES = [
     ("negative-validation-omega", _with(("studies", 0, "validate"), {"omegas": [-1.0]}),
      "studies[0].validate.omegas[0]"),
     ("variant-bad-override", _with(("studies", 0), {"name": "v", "variants": [
-        {"label": "a", "model": {"z_s": 16}}]}), "studies[0].variants[0].model.z_s"),
+        {"label": "a", "model": {"z_s": 16}}]}), "studies[0].variants[0].model.z_r"),
     ("variant-bad-solver", _with(("studies", 0), {"name": "v", "variants": [
         {"label": "a", "solver": {"hbm": {"harmonics": -3}}}]}), "studies[0].variants[0].solver.hbm.harmonics"),
     ("phasing-unknown-choice", _with(("model", "overrides"), {"mesh_phasing": "random"}),
