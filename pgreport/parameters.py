@@ -85,6 +85,22 @@ class StiffnessCurve:
         object.__setattr__(self, "values", tuple(float(x) for x in self.values))
 
 
+#: The modelling choices MODEL.md marks (ambiguities of the paper), each a
+#: parameter with this default; the report lists them.
+MODEL_CHOICES: dict[str, str] = {
+    "module": "2.5 mm: Table 1 prints 0.25 mm, inconsistent with the masses, inertias and crowning",
+    "I_s": "missing from Table 2: solid disc of mass m_s at the sun pitch radius (73.3 kg mm^2)",
+    "zeta": "one damping ratio for every element, c = 2 zeta sqrt(k_m M_eq), M_eq the harmonic sum of "
+            "the joined equivalent masses (bearing: m_s); mesh damping acts also during separation (Eq. 8)",
+    "T_l": "balanced load P_l = 2 P_h (no rigid-body acceleration)",
+    "k_rp_m": "Table 2 repeats the label 'ksp' for the ring-planet stiffness: read as k_rp",
+    "b_sp": "b is the half-backlash of Eq. 6 (total clearance 2 b)",
+    "mesh_phasing": "all meshes in phase (the paper's case; exact for z_s = 15, z_r = 63, n = 3)",
+    "phi_k": "stiffness and transmission error in phase (phi_k = 0); cosine form of MODEL.md, "
+             "the paper's Eq. 26 writes a sine",
+    "e_sp_a": "zero-mean transmission error of amplitude e_a on every mesh",
+}
+
 MeshPhasing = Literal["in_phase", "tooth_counts"]
 DampingRule = Literal["harmonic_mass"]
 

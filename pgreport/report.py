@@ -93,6 +93,7 @@ def _study_sections(results: StudyResults, out: Path) -> list[dict[str, Any]]:
             csv_name = f"data/{name}_{outputs[0]}_map.csv"
             _write_csv(out / csv_name, rows)
             figures.append({"title": f"Peak {outputs[0]} over Ω × {y_path}", "uri": _data_uri(svg), "csv": csv_name})
+        figures += _extra_figures(cases, name, outputs, study, out)
         jumps = jump_table(cases, outputs)
         _write_csv(out / f"data/{name}_jumps.csv", jumps)
         validation = validation_table(cases, outputs)
@@ -109,6 +110,43 @@ def _study_sections(results: StudyResults, out: Path) -> list[dict[str, Any]]:
                       for c in results.study(name)],
         })
     return sections
+
+
+def _extra_figures(cases: list, name: str, outputs: list[str], study: dict[str, Any],
+                   out: Path) -> list[dict[str, Any]]:
+    """Regime map (grid studies with integrator sweeps) and bifurcation
+    diagram (studies with Poincaré points)."""
+    from .regimes import bifurcation_figure, regime_map_figure
+
+    extra = []
+    has_sweeps = any(c.data.get("integrator", {}).get("sweep_up") for c in cases)
+    if study.get("grid") and has_sweeps:
+        svg, rows = regime_map_figure(cases)
+        csv_name = f"data/{name}_regime_map.csv"
+        _write_csv(out / csv_name, rows)
+        extra.append({"title": "Regime map: worst impact regime and kind of motion over the grid",
+                      "uri": _data_uri(svg), "csv": csv_name})
+    elif has_sweeps:
+        made = bifurcation_figure(cases, outputs[0])
+        if made is not None:
+            svg, rows = made
+            csv_name = f"data/{name}_{outputs[0]}_poincare.csv"
+            _write_csv(out / csv_name, rows)
+            extra.append({"title": f"Bifurcation diagram of {outputs[0]} from the integrator sweeps",
+                          "uri": _data_uri(svg), "csv": csv_name})
+    return extra
+
+
+def _claims(results: StudyResults, out: Path) -> list[dict[str, Any]]:
+    if results.manifest["spec"]["report"].get("claims") != "sun_hu_2003":
+        return []
+    from dataclasses import asdict
+
+    from .claims import sun_hu_claims
+
+    rows = [asdict(c) for c in sun_hu_claims(results)]
+    _write_csv(out / "data/claims.csv", rows)
+    return rows
 
 
 def _problems(results: StudyResults) -> list[dict[str, str]]:
@@ -135,6 +173,7 @@ def render_report(out: str | Path, pdf: bool = True) -> dict[str, Path]:
         "version": __version__,
         "sections": sections,
         "problems": _problems(results),
+        "claims": _claims(results, out),
         "total_wall_time": wall,
         "num_cases": len(results.cases),
         "model": results.manifest.get("model", {}),

@@ -155,6 +155,10 @@ class ReportSettings(_Strict):
     title: str | None = None
     output: str = "report"
     pdf: bool = True
+    #: Add the claims table of a paper ("sun_hu_2003": MODEL.md section 7).
+    claims: Literal["sun_hu_2003"] | None = None
+    #: Free text shown under the title (markdown-free, escaped).
+    introduction: str = ""
 
 
 class StudyFile(_Strict):

@@ -79,8 +79,13 @@ def model_info(params: Parameters) -> dict:
         })
     derived = {k: v for k, v in model.derived.items() if isinstance(v, float)}
     state = model.static_state()
+    from .parameters import MODEL_CHOICES
+
+    choices = [{"name": k, "value": repr(getattr(params, k)) if getattr(params, k) is None else getattr(params, k),
+                "explanation": v} for k, v in MODEL_CHOICES.items()]
     return {
         "parameters": rows,
+        "choices": choices,
         "derived": derived,
         "omega_n": model.omega_n,
         "b_c": params.b_c,
