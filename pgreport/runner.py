@@ -37,10 +37,8 @@ def _versions() -> dict[str, str]:
             "python": sys.version.split()[0], "results_schema": str(RESULTS_SCHEMA)}
 
 
-def _validation(study: Study, case: Case) -> dict[str, Any] | None:
-    spec = next(s for s in study.spec.studies if s.name == case.study)
-    v = spec.validate_with_integrator
-    return None if v is None else v.model_dump()
+def _validation(case: Case) -> dict[str, Any] | None:
+    return None if case.validation is None else case.validation.model_dump()
 
 
 def case_payloads(study: Study) -> list[dict[str, Any]]:
@@ -49,7 +47,7 @@ def case_payloads(study: Study) -> list[dict[str, Any]]:
     payloads = []
     for case in study.all_cases():
         content = {"parameters": case.params.to_dict(), "settings": case.settings.model_dump(),
-                   "validation": _validation(study, case),
+                   "validation": _validation(case),
                    "pgreport": versions["pgreport"], "schema": RESULTS_SCHEMA}
         key = hashlib.sha256(json.dumps(content, sort_keys=True, default=str).encode()).hexdigest()[:20]
         payloads.append({**content, "key": key, "study": case.study, "index": case.index,

@@ -118,6 +118,8 @@ class VariantSpec(_Strict):
     label: Annotated[str, Field(min_length=1, max_length=120)]
     model: dict[str, Any] = {}
     solver: dict[str, Any] = {}
+    #: Integrator validation of this variant only (replaces the study's).
+    validate_with_integrator: ValidationSpec | None = Field(default=None, alias="validate")
 
 
 class StudySpec(_Strict):
@@ -129,6 +131,8 @@ class StudySpec(_Strict):
     grid: Annotated[dict[str, AxisSpec], Field(min_length=2, max_length=2)] | None = None
     outputs: Annotated[list[str], Field(min_length=1)] | None = None
     variants: Annotated[list[VariantSpec], Field(min_length=1)] | None = None
+    #: Model overrides and solver settings of this study (over the file's).
+    model: dict[str, Any] = {}
     solver: dict[str, Any] = {}
     validate_with_integrator: ValidationSpec | None = Field(default=None, alias="validate")
 
@@ -181,6 +185,7 @@ class Case:
     params: Parameters
     settings: SolverSettings
     variant: str = ""
+    validation: ValidationSpec | None = None
 
     @property
     def label(self) -> str:
@@ -359,26 +364,29 @@ def _settings(global_settings: SolverSettings, changes: list[tuple[tuple[Any, ..
 
 
 def _variants(study: StudySpec, i: int, base: Parameters, settings: SolverSettings,
-              smap: SourceMap) -> list[tuple[str, Parameters, SolverSettings]]:
+              smap: SourceMap) -> list[tuple[str, Parameters, SolverSettings, ValidationSpec | None]]:
     where = ("studies", i)
     study_settings = _settings(settings, [(where + ("solver",), study.solver)], smap)
+    base = _overridden(base, study.model, where + ("model",), smap)
     if study.variants is None:
-        return [("", base, study_settings)]
+        return [("", base, study_settings, study.validate_with_integrator)]
     out = []
     for k, variant in enumerate(study.variants):
         at = where + ("variants", k)
         params = _overridden(base, variant.model, at + ("model",), smap)
-        out.append((variant.label, params, _settings(study_settings, [(at + ("solver",), variant.solver)], smap)))
+        validation = variant.validate_with_integrator or study.validate_with_integrator
+        out.append((variant.label, params, _settings(study_settings, [(at + ("solver",), variant.solver)], smap),
+                    validation))
     return out
 
 
 def _expand(study: StudySpec, i: int, base: Parameters, settings: SolverSettings,
             smap: SourceMap) -> list[Case]:
     cases = []
-    for label, params, case_settings in _variants(study, i, base, settings, smap):
+    for label, params, case_settings, validation in _variants(study, i, base, settings, smap):
         for case in _expand_axes(study, i, params, smap):
             cases.append(Case(study=study.name, index=len(cases), values=case[0], params=case[1],
-                              settings=case_settings, variant=label))
+                              settings=case_settings, variant=label, validation=validation))
     return cases
 
 
