@@ -8,7 +8,7 @@ PIP := $(PY) -m pip
 BUILD := build/py
 SOURCES := $(shell find cpp pgreport templates -type f \( -name '*.cpp' -o -name '*.hpp' -o -name '*.py' -o -name '*.pyi' -o -name '*.toml' -o -name '*.yaml' -o -name '*.j2' \)) CMakeLists.txt pyproject.toml
 
-.PHONY: setup report test test-cpp test-asan test-py bench model clean
+.PHONY: setup report test test-cpp test-asan test-py bench model stubs clean
 
 setup: $(VENV)/.installed
 
@@ -27,7 +27,7 @@ $(VENV)/.installed: $(VENV)/.deps $(SOURCES) $(wildcard templates/*)
 	@touch $@
 
 report: setup
-	$(VENV)/bin/pgreport model
+	$(VENV)/bin/pgreport run examples/sun_hu_2003.yaml -o report
 
 model: setup
 	$(VENV)/bin/pgreport model
@@ -49,6 +49,12 @@ test-py: setup
 
 bench: setup
 	@echo "no benchmarks yet"
+
+# Regenerate the type stubs of the compiled module after changing bindings.
+stubs: setup
+	$(VENV)/bin/pip install -q pybind11-stubgen
+	cd build && ../$(VENV)/bin/pybind11-stubgen pgreport._core -o stubs-out
+	cp build/stubs-out/pgreport/_core.pyi pgreport/_core.pyi
 
 clean:
 	rm -rf build $(VENV)
