@@ -12,7 +12,7 @@ from __future__ import annotations
 from importlib.metadata import PackageNotFoundError, version
 
 from . import parameters
-from .api import figures, load_study, run, study_from_dict
+from .api import load_study, run, study_from_dict
 from .models import GearPairModel, Model, PlanetaryModel, StaticState
 from .parameters import ParameterError, Parameters
 
@@ -35,3 +35,12 @@ __all__ = [
     "run",
     "study_from_dict",
 ]
+
+
+def __getattr__(name: str):
+    # Heavy submodules (matplotlib, scipy.signal) load on first use only.
+    if name in ("figures", "claims", "hbm", "integrate"):
+        import importlib
+
+        return importlib.import_module(f".{name}", __name__)
+    raise AttributeError(f"module 'pgreport' has no attribute {name!r}")

@@ -9,11 +9,27 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from . import figures
-from .results import StudyResults
-from .study import Study, load_study, study_from_dict
+from typing import TYPE_CHECKING, Any
 
-__all__ = ["figures", "load_study", "run", "study_from_dict"]
+if TYPE_CHECKING:
+    from .results import StudyResults
+    from .study import Study
+
+__all__ = ["load_study", "run", "study_from_dict"]
+
+
+def load_study(path: str | Path) -> Study:
+    """Read and validate a study file (pgreport.study.StudyInputError on bad input)."""
+    from .study import load_study as _load
+
+    return _load(path)
+
+
+def study_from_dict(data: dict[str, Any]) -> Study:
+    """The same validation for a study built in code."""
+    from .study import study_from_dict as _from_dict
+
+    return _from_dict(data)
 
 
 def run(study: Study, out: str | Path | None = None, jobs: int | None = None,

@@ -3,7 +3,6 @@ Fourier series of a tabulated curve over one mesh cycle (paper Fig. 4)."""
 from __future__ import annotations
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 from . import _core
 from .parameters import StiffnessCurve
@@ -30,6 +29,8 @@ def constant_series(value: float) -> _core.FourierSeries:
 def curve_coefficients(curve: StiffnessCurve) -> tuple[float, np.ndarray, np.ndarray]:
     """(mean, a_h, b_h) of the periodic cubic spline through the curve, with
     k(theta) = mean + sum a_h cos(h theta) + b_h sin(h theta), theta = 2 pi x."""
+    from scipy.interpolate import CubicSpline  # only tabulated curves need scipy
+
     x = np.append(np.asarray(curve.positions), curve.positions[0] + 1.0)
     y = np.append(np.asarray(curve.values), curve.values[0])
     spline = CubicSpline(x, y, bc_type="periodic")
