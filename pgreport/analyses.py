@@ -164,6 +164,11 @@ def compute_case(payload: dict[str, Any], progress: Progress | None = None) -> t
     return _attrs(payload, status, message, started, timings), data
 
 
+def failed_case(payload: dict[str, Any], reason: str) -> tuple[dict[str, Any], dict[str, Any]]:
+    """The record of a case that could not be computed at all."""
+    return _attrs(payload, "failed", reason, time.perf_counter(), {}), {"failures": {"case": reason}}
+
+
 def _attrs(payload: dict[str, Any], status: str, message: str, started: float,
            timings: dict[str, float]) -> dict[str, Any]:
     from datetime import datetime, timezone

@@ -51,7 +51,8 @@ def _build_parser() -> argparse.ArgumentParser:
     run.add_argument("-j", "--jobs", type=int, help="local worker processes (default: cores)")
     run.add_argument("--scheduler", help="address of a running Dask scheduler (tcp://host:port)")
     run.add_argument("--no-pdf", action="store_true", help="skip the PDF")
-    run.add_argument("--retry-failed", action="store_true", help="recompute stored cases that failed")
+    run.add_argument("--keep-failed", action="store_true",
+                     help="reuse stored cases that failed instead of computing them again")
     run.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     render = sub.add_parser("render", help="re-render OUT/index.html and OUT/report.pdf from stored results")
     render.add_argument("out", type=Path)
@@ -73,10 +74,9 @@ def _cmd_model(args: argparse.Namespace) -> int:
     from .models import PlanetaryModel
     from .summary import model_summary
 
-    params = load_set(args.parameter_set)
-    changes = dict(_parse_assignment(a) for a in args.overrides)
-    if changes:
-        params = params.replace(**changes)
+    from .paths import apply_many
+
+    params = apply_many(load_set(args.parameter_set), [_parse_assignment(a) for a in args.overrides])
     print(model_summary(PlanetaryModel(params)))
     return 0
 
@@ -104,12 +104,16 @@ def _cmd_run(args: argparse.Namespace) -> int:
     from .runner import run_study
     from .study import load_study
 
+    from .study import writable_problem
+
     study = load_study(args.study)
     out = args.out if args.out is not None else Path(study.spec.report.output)
+    if writable_problem(out):
+        raise ParameterError("--out", writable_problem(out))
     if args.jobs is not None and args.jobs < 1:
         raise ParameterError("--jobs", "must be >= 1")
     results = run_study(study, out, jobs=args.jobs, scheduler=args.scheduler,
-                        progress=not args.quiet, retry_failed=args.retry_failed)
+                        progress=not args.quiet, keep_failed=args.keep_failed)
     written = render_report(out, pdf=study.spec.report.pdf and not args.no_pdf)
     failed = [c for c in results.cases if c.status != "ok"]
     print(f"report: {written['html'].resolve()}")
@@ -124,8 +128,6 @@ def _cmd_run(args: argparse.Namespace) -> int:
 def _cmd_render(args: argparse.Namespace) -> int:
     from .report import render_report
 
-    if not (args.out / "study.json").exists():
-        raise ParameterError("out", f"{args.out} holds no stored study (no study.json)")
     written = render_report(args.out, pdf=not args.no_pdf)
     print(f"report: {written['html'].resolve()}")
     return 0
@@ -136,14 +138,19 @@ COMMANDS = {"model": _cmd_model, "validate": _cmd_validate, "init": _cmd_init,
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    from .results import ResultsError
+    from .runner import SchedulerError
     from .yamlsource import StudyInputError
 
     args = _build_parser().parse_args(argv)
     try:
         return COMMANDS[args.command](args)
-    except (StudyInputError, ParameterError) as err:
+    except (StudyInputError, ParameterError, ResultsError, SchedulerError) as err:
         print(f"pgreport: error: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except BrokenPipeError:  # e.g. `pgreport model | head`
+        sys.stderr.close()
+        return 0
     except KeyboardInterrupt:
         print("pgreport: interrupted; finished cases are stored, rerun to resume", file=sys.stderr)
         return EXIT_INTERRUPTED

@@ -36,8 +36,9 @@ def _svg(fig: plt.Figure) -> str:
 
 def regime_of_point(regime: dict[str, np.ndarray]) -> np.ndarray:
     """Worst impact regime over all meshes at every point (0, 1, 2)."""
-    ranks = [np.vectorize(lambda r: REGIME_RANK.get(str(r), 0))(np.asarray(v)) for v in regime.values()]
-    return np.max(ranks, axis=0) if ranks else np.zeros(0, dtype=int)
+    ranks = [np.array([REGIME_RANK.get(str(r), 0) for r in np.asarray(v).ravel()], dtype=int)
+             for v in regime.values()]
+    return np.max(ranks, axis=0) if ranks and ranks[0].size else np.zeros(0, dtype=int)
 
 
 def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
@@ -167,9 +168,11 @@ def response_map(cases: list[CaseRecord], name: str, x_path: str, y_path: str) -
 
 
 def _span(cases: list[CaseRecord]) -> tuple[float, float]:
-    lo = min(float(np.min(c.data["hbm"]["omega"])) for c in cases)
-    hi = max(float(np.max(c.data["hbm"]["omega"])) for c in cases)
-    return lo, hi
+    omegas = [np.asarray(c.data["hbm"]["omega"]) for c in cases]
+    omegas = [w for w in omegas if w.size]
+    if not omegas:
+        return 0.0, 1.0
+    return min(float(w.min()) for w in omegas), max(float(w.max()) for w in omegas)
 
 
 def _upper_envelope(omega: np.ndarray, amp: np.ndarray, grid: np.ndarray) -> np.ndarray:

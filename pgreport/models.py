@@ -182,11 +182,7 @@ def _mesh_input(p: Parameters, mesh: str, psi: float) -> _core.MeshInput:
     curve = getattr(p, f"stiffness_curve_{family}")
     mi = _core.MeshInput()
     mi.name = mesh
-    if curve is not None:
-        overridden = set(p.per_mesh.get(mesh, {})) & {"k_m", "k_a"}
-        if overridden:
-            raise ParameterError(f"per_mesh.{mesh}.{sorted(overridden)[0]}",
-                                 f"mesh {mesh} uses stiffness_curve_{family}; k_m/k_a cannot be overridden")
+    if curve is not None:  # parameters.py rejects k_m/k_a overrides of such a mesh
         mean, a, b = curve_coefficients(curve)
         mi.stiffness = shifted_series(mean, a, b, phase + phi_k)
     else:

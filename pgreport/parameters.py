@@ -63,6 +63,9 @@ UNITS: dict[str, str] = {
     "T_l": "N m", "b_c": "m", "phi_k": "rad", "mesh_phase_rs": "rad",
 }
 
+#: Far beyond any real set (adjacent planets stop fitting long before).
+MAX_PLANETS = 32
+
 _POSITIVE = ("module", "m_s", "m_p", "I_h", "I_p", "I_c", "I_l", "k_s",
              "K_cl", "K_hs", "k_sp_m", "k_rp_m", "b_c", "face_width")
 _NON_NEGATIVE = ("k_sp_a", "k_rp_a", "e_sp_a", "e_rp_a", "b_sp", "b_rp", "zeta")
@@ -161,8 +164,16 @@ class Parameters:
     name: str = "custom"
 
     def __post_init__(self) -> None:
+        _require(isinstance(self.per_mesh, Mapping), "per_mesh",
+                 "must map mesh names to {field: value} mappings")
+        for mesh, fields in self.per_mesh.items():
+            _require(isinstance(fields, Mapping), f"per_mesh.{mesh}", "must be a {field: value} mapping")
         frozen = {str(k): MappingProxyType(dict(v)) for k, v in dict(self.per_mesh).items()}
         object.__setattr__(self, "per_mesh", MappingProxyType(frozen))
+        for family in ("sp", "rp"):
+            curve = getattr(self, f"stiffness_curve_{family}")
+            _require(curve is None or isinstance(curve, StiffnessCurve), f"stiffness_curve_{family}",
+                     "must be a StiffnessCurve or None")
         _validate(self)
 
     def replace(self, **changes: Any) -> Parameters:
@@ -187,6 +198,13 @@ class Parameters:
     def mesh_names(self) -> list[str]:
         return [f"sp{i}" for i in range(1, self.n + 1)] + [
             f"rp{i}" for i in range(1, self.n + 1)]
+
+    @property
+    def output_names(self) -> list[str]:
+        """The 2n + 4 output coordinates in the assembly's order (paper Eq. 12)."""
+        n = self.n
+        return (["X_hs"] + [f"X_sd{i}" for i in range(1, n + 1)] + ["xi_s", "eta_s"]
+                + [f"X_rd{i}" for i in range(1, n + 1)] + ["X_cl"])
 
     def mesh_value(self, mesh: str, field_name: str) -> float | None:
         """Value of one mesh field after overrides (None: not overridden and
@@ -247,6 +265,7 @@ def _validate(p: Parameters) -> None:
         _require(isinstance(value, int) and not isinstance(value, bool), name,
                  f"must be an integer (got {value!r})")
     _require(p.n >= 1, "n", f"at least one planet is needed (got {p.n})")
+    _require(p.n <= MAX_PLANETS, "n", f"at most {MAX_PLANETS} planets (got {p.n})")
     for name in ("z_s", "z_p", "z_r"):
         _require(getattr(p, name) >= 1, name, "tooth count must be >= 1")
     _require(p.z_r == p.z_s + 2 * p.z_p, "z_r",
@@ -296,10 +315,13 @@ def _validate_per_mesh(p: Parameters) -> None:
                 _require(value > 0, f"{where}.{key}", "must be > 0")
             if key in ("k_a", "e_a", "b"):
                 _require(value >= 0, f"{where}.{key}", "must be >= 0")
-        k_m = p.mesh_value(mesh, "k_m")
-        k_a = p.mesh_value(mesh, "k_a")
-        assert k_m is not None and k_a is not None
-        _require(k_a < k_m, f"{where}.k_a", "alternating stiffness must be below the mean (stiffness ratio < 1)")
+        k_m, k_a = p.mesh_value(mesh, "k_m"), p.mesh_value(mesh, "k_a")
+        _require(k_a is not None and k_m is not None and k_a < k_m, f"{where}.k_a",
+                 "alternating stiffness must be below the mean (stiffness ratio < 1)")
+        curve = getattr(p, f"stiffness_curve_{mesh[:2]}")
+        overridden = sorted(set(overrides) & {"k_m", "k_a"})
+        _require(curve is None or not overridden, f"{where}.{overridden[0] if overridden else 'k_m'}",
+                 f"mesh {mesh} uses stiffness_curve_{mesh[:2]}; its k_m/k_a cannot be overridden")
 
 
 def _validate_curve(curve: StiffnessCurve, where: str) -> None:

@@ -14,13 +14,15 @@ import dataclasses
 import difflib
 from typing import Any
 
-from .parameters import MESH_FIELDS, UNITS, ParameterError, Parameters
+from .parameters import MESH_FIELDS, UNITS, ParameterError, Parameters, StiffnessCurve
 from .units import UnitError, to_si
 
 __all__ = ["apply", "apply_many", "describe", "unit_of", "valid_paths"]
 
 _DERIVED = {"khat": "1", "khat_sp": "1", "khat_rp": "1", "e": "1", "e_sp": "1", "e_rp": "1"}
 _INTEGER = {"n", "z_s", "z_p", "z_r"}
+#: Tabulated stiffness curves: {positions: [...], values: [...]}.
+_CURVES = ("stiffness_curve_sp", "stiffness_curve_rp")
 #: Parameters that take one of a few names instead of a number.
 _CHOICES = {"mesh_phasing": ("in_phase", "tooth_counts"), "damping_rule": ("harmonic_mass",)}
 
@@ -31,7 +33,7 @@ def _scalar_fields() -> list[str]:
 
 def valid_paths(params: Parameters) -> list[str]:
     meshes = params.mesh_names
-    return (_scalar_fields() + list(_CHOICES) + list(_DERIVED) + [f"khat.{m}" for m in meshes]
+    return (_scalar_fields() + list(_CHOICES) + list(_CURVES) + list(_DERIVED) + [f"khat.{m}" for m in meshes]
             + [f"per_mesh.{m}.{f}" for m in meshes for f in MESH_FIELDS])
 
 
@@ -47,6 +49,8 @@ def unit_of(path: str, params: Parameters) -> str:
         return UNITS[path]
     if path in _CHOICES:
         return "choice"
+    if path in _CURVES:
+        return "curve"
     if path in _DERIVED:
         return _DERIVED[path]
     parts = path.split(".")
@@ -63,14 +67,28 @@ def _with_mesh(params: Parameters, mesh: str, field: str, value: float) -> Param
     return params.replace(per_mesh=per_mesh)
 
 
-def apply(params: Parameters, path: str, raw: Any) -> Parameters:
-    """A new parameter set with ``path`` set to ``raw`` (number = SI, or a
-    string with units).  Errors are ParameterError naming the path."""
+def _curve(path: str, raw: Any) -> StiffnessCurve | None:
+    if raw is None:
+        return None
+    if not isinstance(raw, dict) or set(raw) != {"positions", "values"}:
+        raise ParameterError(path, "a stiffness curve is a mapping with 'positions' (fractions of the mesh "
+                             "cycle) and 'values' (N/m)")
+    try:
+        return StiffnessCurve(tuple(to_si(x, "1") for x in raw["positions"]),
+                              tuple(to_si(v, "N/m") for v in raw["values"]))
+    except (TypeError, UnitError) as err:
+        raise ParameterError(path, f"bad stiffness curve: {err}") from None
+
+
+def _plain_value(path: str, raw: Any, params: Parameters) -> Any:
+    """The value of a plain field (number in SI, integer, name or curve)."""
+    if path in _CURVES:
+        return _curve(path, raw)
     unit = unit_of(path, params)
     if unit == "choice":
         if raw not in _CHOICES[path]:
             raise ParameterError(path, f"must be one of {', '.join(_CHOICES[path])} (got {raw!r})")
-        return params.replace(**{path: raw})
+        return raw
     try:
         value = to_si(raw, unit)
     except UnitError as err:
@@ -78,15 +96,27 @@ def apply(params: Parameters, path: str, raw: Any) -> Parameters:
     if path in _INTEGER:
         if value != int(value):
             raise ParameterError(path, f"must be an integer (got {raw!r})")
-        return params.replace(**{path: int(value)})
-    if path in _scalar_fields():
-        return params.replace(**{path: value})
+        return int(value)
+    return value
+
+
+def _is_plain(path: str) -> bool:
+    return path in _scalar_fields() or path in _CHOICES or path in _CURVES
+
+
+def apply(params: Parameters, path: str, raw: Any) -> Parameters:
+    """A new parameter set with ``path`` set to ``raw`` (number = SI, or a
+    string with units).  Errors are ParameterError naming the path."""
+    if _is_plain(path):
+        return params.replace(**{path: _plain_value(path, raw, params)})
+    try:
+        value = to_si(raw, unit_of(path, params))
+    except UnitError as err:
+        raise ParameterError(path, str(err)) from None
     if path in ("khat", "khat_sp", "khat_rp"):
-        if not 0.0 <= value < 1.0:
-            raise ParameterError(path, f"stiffness ratio must be in [0, 1) (got {value})")
+        _require_ratio(path, value)
         families = ["sp", "rp"] if path == "khat" else [path[-2:]]
-        changes = {f"k_{f}_a": value * getattr(params, f"k_{f}_m") for f in families}
-        return params.replace(**changes)
+        return params.replace(**{f"k_{f}_a": value * getattr(params, f"k_{f}_m") for f in families})
     if path in ("e", "e_sp", "e_rp"):
         if value < 0:
             raise ParameterError(path, f"error amplitude must be >= 0 (got {value})")
@@ -94,43 +124,37 @@ def apply(params: Parameters, path: str, raw: Any) -> Parameters:
         return params.replace(**{f"e_{f}_a": value * params.b_c for f in families})
     kind, mesh, *rest = path.split(".")
     if kind == "khat":
-        if not 0.0 <= value < 1.0:
-            raise ParameterError(path, f"stiffness ratio must be in [0, 1) (got {value})")
-        k_m = params.mesh_value(mesh, "k_m")
-        assert k_m is not None
-        return _with_mesh(params, mesh, "k_a", value * k_m)
+        _require_ratio(path, value)
+        return _with_mesh(params, mesh, "k_a", value * float(params.mesh_value(mesh, "k_m") or 0.0))
     return _with_mesh(params, mesh, rest[0], value)
+
+
+def _require_ratio(path: str, value: float) -> None:
+    if not 0.0 <= value < 1.0:
+        raise ParameterError(path, f"stiffness ratio must be in [0, 1) (got {value})")
 
 
 def apply_many(params: Parameters, items: list[tuple[str, Any]]) -> Parameters:
     """Apply several paths as one change: plain fields together (so that
     z_s and z_r may change at once), then the derived and per-mesh ones."""
-    plain: dict[str, Any] = {}
-    rest: list[tuple[str, Any]] = []
-    for path, raw in items:
-        if path in _scalar_fields() or path in _CHOICES:
-            unit = unit_of(path, params)
-            if unit == "choice":
-                if raw not in _CHOICES[path]:
-                    raise ParameterError(path, f"must be one of {', '.join(_CHOICES[path])} (got {raw!r})")
-                plain[path] = raw
-                continue
-            try:
-                value = to_si(raw, unit)
-            except UnitError as err:
-                raise ParameterError(path, str(err)) from None
-            if path in _INTEGER:
-                if value != int(value):
-                    raise ParameterError(path, f"must be an integer (got {raw!r})")
-                value = int(value)
-            plain[path] = value
-        else:
-            rest.append((path, raw))
+    for path, _ in items:
+        if not _is_plain(path):
+            unit_of(path, params)  # an unknown path fails before anything changes
+    plain = {path: _plain_value(path, raw, params) for path, raw in items if _is_plain(path)}
     if plain:
         params = params.replace(**plain)
-    for path, raw in rest:
-        params = apply(params, path, raw)
+    for path, raw in items:
+        if not _is_plain(path):
+            params = apply(params, path, raw)
     return params
+
+
+def si_value(path: str, raw: Any, params: Parameters) -> float | str:
+    """A study value in SI (numbers) or as given (names, curves)."""
+    unit = unit_of(path, params)
+    if unit in ("choice", "curve"):
+        return raw if isinstance(raw, str) else "curve"
+    return to_si(raw, unit)
 
 
 def describe(path: str) -> str:

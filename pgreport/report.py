@@ -6,8 +6,6 @@ from __future__ import annotations
 import base64
 import csv
 import io
-import os
-import tempfile
 from datetime import datetime, timezone
 from importlib import resources
 from pathlib import Path
@@ -19,6 +17,7 @@ from . import __version__
 from .figures import frequency_response, response_map
 from .paths import describe
 from .results import StudyResults, load_results
+from .store import atomic_write_bytes
 from .tables import jump_table, validation_table
 
 __all__ = ["render_report"]
@@ -51,12 +50,7 @@ def _num(value: Any, digits: int = 4) -> str:
     return str(value)
 
 
-def _atomic_write(path: Path, data: bytes) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
-    with os.fdopen(fd, "wb") as fh:
-        fh.write(data)
-    os.replace(tmp, path)
+_atomic_write = atomic_write_bytes
 
 
 def _write_csv(path: Path, rows: list[dict[str, Any]]) -> None:
@@ -74,42 +68,52 @@ def _data_uri(svg: str) -> str:
     return "data:image/svg+xml;base64," + base64.b64encode(svg.encode()).decode()
 
 
-def _study_sections(results: StudyResults, out: Path) -> list[dict[str, Any]]:
+def _study_sections(results: StudyResults, out: Path) -> tuple[list[dict[str, Any]], list[str]]:
+    """Sections per study; a study whose figures cannot be drawn becomes a
+    warning, not a crash (the report is written whatever the data)."""
+    sections, warnings = [], []
+    for study in results.manifest["spec"]["studies"]:
+        try:
+            sections.append(_study_section(results, study, out))
+        except Exception as err:  # noqa: BLE001 - shown in the report
+            warnings.append(f"study {study['name']}: could not render ({type(err).__name__}: {err})")
+    return sections, warnings
+
+
+def _study_section(results: StudyResults, study: dict[str, Any], out: Path) -> dict[str, Any]:
     spec = results.manifest["spec"]
-    sections = []
-    for study in spec["studies"]:
-        name = study["name"]
-        cases = [c for c in results.study(name) if c.data]
-        outputs = study.get("outputs") or spec["outputs"]
-        figures = []
-        for output in outputs:
-            svg, rows = frequency_response(cases, output, f"{name}: {output}")
-            csv_name = f"data/{name}_{output}_response.csv"
-            _write_csv(out / csv_name, rows)
-            figures.append({"title": f"Frequency response of {output}", "uri": _data_uri(svg), "csv": csv_name})
-        if study.get("grid"):
-            x_path, y_path = list(study["grid"])
-            svg, rows = response_map(cases, outputs[0], x_path, y_path)
-            csv_name = f"data/{name}_{outputs[0]}_map.csv"
-            _write_csv(out / csv_name, rows)
-            figures.append({"title": f"Peak {outputs[0]} over Ω × {y_path}", "uri": _data_uri(svg), "csv": csv_name})
-        figures += _extra_figures(cases, name, outputs, study, out)
-        jumps = jump_table(cases, outputs)
-        _write_csv(out / f"data/{name}_jumps.csv", jumps)
-        validation = validation_table(cases, outputs)
-        if validation:
-            _write_csv(out / f"data/{name}_validation.csv", validation)
-        paths = list(study["grid"]) if study.get("grid") else ([study["parameter"]] if study.get("parameter") else [])
-        sections.append({
-            "name": name, "title": study.get("title") or name,
-            "parameter": ", ".join(describe(p) for p in paths) or "base model",
-            "paths": paths, "figures": figures, "jumps": jumps,
-            "jumps_csv": f"data/{name}_jumps.csv", "validation": validation,
-            "validation_csv": f"data/{name}_validation.csv" if validation else None,
-            "cases": [{"label": c.label, "status": c.status, "wall": c.attrs.get("wall_time_s")}
-                      for c in results.study(name)],
-        })
-    return sections
+    name = study["name"]
+    cases = [c for c in results.study(name) if c.data]
+    outputs = study.get("outputs") or spec["outputs"]
+    figures = []
+    for output in outputs:
+        svg, rows = frequency_response(cases, output, f"{name}: {output}")
+        csv_name = f"data/{name}_{output}_response.csv"
+        _write_csv(out / csv_name, rows)
+        figures.append({"title": f"Frequency response of {output}", "uri": _data_uri(svg), "csv": csv_name})
+    if study.get("grid"):
+        x_path, y_path = list(study["grid"])
+        svg, rows = response_map(cases, outputs[0], x_path, y_path)
+        csv_name = f"data/{name}_{outputs[0]}_map.csv"
+        _write_csv(out / csv_name, rows)
+        figures.append({"title": f"Peak {outputs[0]} over Ω × {y_path}", "uri": _data_uri(svg), "csv": csv_name})
+    figures += _extra_figures(cases, name, outputs, study, out)
+    jumps = jump_table(cases, outputs)
+    _write_csv(out / f"data/{name}_jumps.csv", jumps)
+    validation = validation_table(cases, outputs)
+    if validation:
+        _write_csv(out / f"data/{name}_validation.csv", validation)
+    paths = list(study["grid"]) if study.get("grid") else ([study["parameter"]] if study.get("parameter") else [])
+    return {
+        "name": name, "title": study.get("title") or name,
+        "parameter": ", ".join(describe(p) for p in paths) or "base model",
+        "paths": paths, "figures": figures, "jumps": jumps,
+        "jumps_csv": f"data/{name}_jumps.csv", "validation": validation,
+        "validation_csv": f"data/{name}_validation.csv" if validation else None,
+        "cases": [{"label": c.label, "status": c.status, "wall": c.attrs.get("wall_time_s"),
+                   "differences": ", ".join(f"{k}={v}" for k, v in c.differences.items()) or "–"}
+                  for c in results.study(name)],
+    }
 
 
 def _extra_figures(cases: list, name: str, outputs: list[str], study: dict[str, Any],
@@ -163,7 +167,7 @@ def render_report(out: str | Path, pdf: bool = True) -> dict[str, Path]:
     out = Path(out)
     results = load_results(out)
     spec = results.manifest["spec"]
-    sections = _study_sections(results, out)
+    sections, warnings = _study_sections(results, out)
     wall = sum(float(c.attrs.get("wall_time_s", 0.0)) for c in results.cases)
     context = {
         "title": spec["report"].get("title") or spec["name"],
@@ -173,6 +177,7 @@ def render_report(out: str | Path, pdf: bool = True) -> dict[str, Path]:
         "version": __version__,
         "sections": sections,
         "problems": _problems(results),
+        "warnings": warnings,
         "claims": _claims(results, out),
         "total_wall_time": wall,
         "num_cases": len(results.cases),

@@ -11,7 +11,7 @@ import numpy as np
 
 from .store import case_path, is_complete, read_case
 
-__all__ = ["CaseRecord", "StudyResults", "load_results", "MANIFEST"]
+__all__ = ["CaseRecord", "ResultsError", "StudyResults", "load_results", "MANIFEST"]
 
 MANIFEST = "study.json"
 
@@ -23,6 +23,8 @@ class CaseRecord:
     label: str
     values: list[tuple[str, Any]]
     key: str
+    si_values: list[tuple[str, Any]] = field(default_factory=list)
+    differences: dict[str, Any] = field(default_factory=dict)
     attrs: dict[str, Any] = field(default_factory=dict)
     data: dict[str, Any] = field(default_factory=dict)
 
@@ -35,7 +37,8 @@ class CaseRecord:
         return str(self.attrs.get("message", ""))
 
     def value(self, path: str) -> Any:
-        return dict(self.values).get(path)
+        """The case's value of a study parameter, in SI (numbers) or as given."""
+        return dict(self.si_values or self.values).get(path)
 
 
 @dataclass
@@ -74,29 +77,47 @@ class StudyResults:
         return pd.DataFrame(rows)
 
     def to_xarray(self, analysis: str = "linear"):
-        """A Dataset of amplitudes on a common Omega grid (analysis 'linear'),
-        dims (case, omega), one variable per output."""
+        """A Dataset of amplitudes, dims (case, point), with the frequency as
+        a (case, point) coordinate ``omega`` (cases may use different grids;
+        HBM branches have different lengths: missing points are NaN)."""
         import xarray as xr
 
-        cases = [c for c in self.cases if analysis in c.data]
+        cases = [c for c in self.cases if analysis in c.data and "omega" in c.data[analysis]]
         if not cases:
             return xr.Dataset()
-        omega = np.asarray(cases[0].data[analysis]["omega"])
+        length = max(np.asarray(c.data[analysis]["omega"]).size for c in cases)
+
+        def padded(values: Any) -> np.ndarray:
+            row = np.full(length, np.nan)
+            row[: np.asarray(values).size] = values
+            return row
+
         names = list(cases[0].data[analysis]["amplitude"])
-        variables = {n: (("case", "omega"), np.array([c.data[analysis]["amplitude"][n] for c in cases]))
+        variables = {n: (("case", "point"), np.array([padded(c.data[analysis]["amplitude"][n]) for c in cases]))
                      for n in names}
-        return xr.Dataset(variables, coords={"omega": omega, "case": [f"{c.study}/{c.label}" for c in cases]})
+        coords = {"omega": (("case", "point"), np.array([padded(c.data[analysis]["omega"]) for c in cases])),
+                  "case": [f"{c.study}/{c.label}" for c in cases]}
+        return xr.Dataset(variables, coords=coords)
+
+
+class ResultsError(ValueError):
+    """OUT does not hold a readable stored study."""
 
 
 def load_results(out: str | Path) -> StudyResults:
     """Read OUT/study.json and every stored case it lists."""
     out = Path(out)
-    manifest = json.loads((out / MANIFEST).read_text())
+    try:
+        manifest = json.loads((out / MANIFEST).read_text())
+        manifest["cases"], manifest["spec"]  # noqa: B018 - required keys
+    except (OSError, ValueError, KeyError, TypeError) as err:
+        raise ResultsError(f"{out} holds no readable stored study ({MANIFEST}: {err})") from None
     records = []
     for entry in manifest["cases"]:
         path = case_path(out, entry["study"], entry["key"])
         record = CaseRecord(entry["study"], entry["index"], entry["label"],
-                            [tuple(v) for v in entry["values"]], entry["key"])
+                            [tuple(v) for v in entry["values"]], entry["key"],
+                            [tuple(v) for v in entry.get("si_values", [])], entry.get("differences", {}))
         if is_complete(path):
             stored = read_case(path)
             record.attrs = stored.pop("attrs")

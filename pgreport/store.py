@@ -69,11 +69,41 @@ def _read_group(group: h5py.Group) -> dict[str, Any]:
     return out
 
 
+def _umask_mode() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return 0o666 & ~mask
+
+
+def _temporary(folder: Path, stem: str, suffix: str) -> str:
+    """A temporary file named after this process (so a later run can tell a
+    dead writer's leftovers from a live one's), with the usual permissions
+    (mkstemp's 0600 would survive the rename)."""
+    fd, tmp = tempfile.mkstemp(dir=folder, prefix=f"{stem}.{os.getpid()}.", suffix=suffix)
+    os.fchmod(fd, _umask_mode())
+    os.close(fd)
+    return tmp
+
+
+def atomic_write_bytes(path: Path, data: bytes) -> None:
+    """Write a file so that readers see the old or the new one, never a part."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = _temporary(path.parent, "." + path.name, ".tmp")
+    try:
+        with open(tmp, "wb") as fh:
+            fh.write(data)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
 def write_case(path: Path, attrs: dict[str, Any], data: dict[str, Any]) -> None:
     """Atomically write one case file."""
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.stem + ".", suffix=_TMP_SUFFIX)
-    os.close(fd)
+    tmp = _temporary(path.parent, path.stem, _TMP_SUFFIX)
     try:
         with h5py.File(tmp, "w") as f:
             f.attrs["format"] = FORMAT
@@ -109,12 +139,27 @@ def is_complete(path: Path) -> bool:
         return False
 
 
+def _writer_alive(path: Path) -> bool:
+    try:
+        pid = int(path.name.split(".")[1])
+    except (IndexError, ValueError):
+        return False
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return pid != os.getpid()
+
+
 def clean_temporary_files(out: Path) -> int:
-    """Remove files left by a killed run; returns how many."""
+    """Remove files left by killed runs (not those of a run still going on);
+    returns how many."""
     results = out / "results"
     if not results.exists():
         return 0
-    leftovers = list(results.rglob(f"*{_TMP_SUFFIX}"))
+    leftovers = [p for p in results.rglob(f"*{_TMP_SUFFIX}") if not _writer_alive(p)]
     for p in leftovers:
         p.unlink(missing_ok=True)
     return len(leftovers)

@@ -8,8 +8,8 @@ See ``pgreport init`` for a commented example.
 """
 from __future__ import annotations
 
+import difflib
 import itertools
-import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Any, Literal
@@ -25,6 +25,8 @@ from .yamlsource import SourceMap, StudyInputError, format_path, load_yaml, read
 __all__ = ["Case", "Study", "StudyInputError", "load_study", "study_from_dict"]
 
 DEFAULT_OUTPUTS = ["X_hs", "X_sd1", "X_rd1", "xi_s", "X_cl"]
+#: Largest number of cases one study may expand to.
+MAX_CASES = 10_000
 Number = Annotated[float, Field(allow_inf_nan=False)]
 Value = float | str  # a number (SI) or "<number> <unit>"
 
@@ -123,7 +125,7 @@ class VariantSpec(_Strict):
 
 
 class StudySpec(_Strict):
-    name: Annotated[str, Field(min_length=1, max_length=80, pattern=r"^[A-Za-z0-9_.\- ]+$")]
+    name: Annotated[str, Field(min_length=1, max_length=80, pattern=r"^[A-Za-z0-9_][A-Za-z0-9_.\- ]*$")]
     title: str | None = None
     parameter: str | None = None
     values: Annotated[list[Value], Field(min_length=1)] | None = None
@@ -186,6 +188,7 @@ class Case:
     settings: SolverSettings
     variant: str = ""
     validation: ValidationSpec | None = None
+    si_values: tuple[tuple[str, float | str], ...] = ()  # the same values in SI
 
     @property
     def label(self) -> str:
@@ -332,9 +335,12 @@ def _axis_values(axis: AxisSpec | StudySpec, path: str, where: tuple[Any, ...],
     r, loc = axis.range, where + ("range",)
     try:
         unit = paths.unit_of(path, base)
+    except ParameterError as err:
+        raise smap.error(where if where[-2] == "grid" else where + ("parameter",), err.args[0]) from None
+    try:
         start, stop = to_si(r.start, unit), to_si(r.stop, unit)
-    except (ParameterError, UnitError) as err:
-        raise smap.error(loc, err.args[0].split(": ", 1)[-1]) from None
+    except UnitError as err:
+        raise smap.error(loc, str(err)) from None
     if r.num == 1:
         return [(start, loc)]
     if start == stop:
@@ -380,13 +386,25 @@ def _variants(study: StudySpec, i: int, base: Parameters, settings: SolverSettin
     return out
 
 
+def _count(study: StudySpec) -> int:
+    """Number of cases a study expands to (checked before expanding)."""
+    axes = [study] if study.parameter is not None else list((study.grid or {}).values())
+    count = len(study.variants or [None])
+    for axis in axes:
+        count *= len(axis.values) if axis.values is not None else (axis.range.num if axis.range else 1)
+    return count
+
+
 def _expand(study: StudySpec, i: int, base: Parameters, settings: SolverSettings,
             smap: SourceMap) -> list[Case]:
+    if _count(study) > MAX_CASES:
+        raise smap.error(("studies", i), f"{_count(study)} cases: more than the limit of {MAX_CASES}")
     cases = []
     for label, params, case_settings, validation in _variants(study, i, base, settings, smap):
         for case in _expand_axes(study, i, params, smap):
+            si = tuple((path, paths.si_value(path, raw, case[1])) for path, raw in case[0])
             cases.append(Case(study=study.name, index=len(cases), values=case[0], params=case[1],
-                              settings=case_settings, variant=label, validation=validation))
+                              settings=case_settings, variant=label, validation=validation, si_values=si))
     return cases
 
 
@@ -419,32 +437,34 @@ def _check_outputs(spec: StudyFile, study: StudySpec, i: int, cases: list[Case],
     wanted = study.outputs or spec.outputs
     where = ("studies", i, "outputs") if study.outputs else ("outputs",)
     for case in cases:
-        n = case.params.n
-        valid = (["X_hs"] + [f"X_sd{j}" for j in range(1, n + 1)] + ["xi_s", "eta_s"]
-                 + [f"X_rd{j}" for j in range(1, n + 1)] + ["X_cl"])
+        valid = case.params.output_names
         for k, name in enumerate(wanted):
             if name not in valid:
-                import difflib
-
                 close = difflib.get_close_matches(name, valid, n=2)
                 hint = f" (did you mean {', '.join(close)}?)" if close else ""
-                raise smap.error(where + (k,), f"no output coordinate {name!r} for n = {n}{hint}; "
+                raise smap.error(where + (k,), f"no output coordinate {name!r} for n = {case.params.n}{hint}; "
                                  f"valid: {', '.join(valid)}")
-    for k, omega in enumerate((study.validate_with_integrator.omegas if study.validate_with_integrator else [])):
-        if not math.isfinite(omega):
-            raise smap.error(("studies", i, "validate", "omegas", k), "must be finite")
 
 
 def _check_writable(output: str, smap: SourceMap) -> None:
-    target = Path(output)
-    probe = target
+    problem = writable_problem(output)
+    if problem:
+        raise smap.error(("report", "output"), problem)
+
+
+def writable_problem(output: str | Path) -> str:
+    """Why an output folder cannot be written ("" if it can)."""
+    if "\0" in str(output):
+        return f"output path {str(output)!r} contains a NUL character"
+    probe = Path(output)
     while not probe.exists():
         if probe.parent == probe:
             break
         probe = probe.parent
     if probe.exists() and (not probe.is_dir() or not _writable(probe)):
-        raise smap.error(("report", "output"), f"output path {output!r} is not writable "
-                         f"({probe} is {'not a directory' if not probe.is_dir() else 'read-only'})")
+        return (f"output path {str(output)!r} is not writable "
+                f"({probe} is {'not a directory' if not probe.is_dir() else 'read-only'})")
+    return ""
 
 
 def _writable(folder: Path) -> bool:

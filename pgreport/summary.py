@@ -38,7 +38,7 @@ def model_summary(model: PlanetaryModel) -> str:
     ]
     freqs = model.natural_frequencies()
     lines += ["", "Natural frequencies (all meshes in contact, mean stiffness):",
-              "  " + " ".join(f"{'mode':>4} {'Omega':>9} {'Hz':>10}".split(" ", 0))]
+              f"  {'mode':>4} {'Omega':>9} {'Hz':>10}"]
     lines += [f"  {k + 1:>4} {w:>9.4f} {w * model.omega_n / (2 * math.pi):>10.1f}"
               for k, w in enumerate(freqs)]
     state = model.static_state()

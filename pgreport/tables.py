@@ -45,11 +45,14 @@ def _pairs(folds: list[dict[str, Any]]) -> list[tuple[dict | None, dict | None]]
     return pairs
 
 
-def _peak_regime(hbm: dict[str, Any], name: str) -> str:
-    amp = np.asarray(hbm["amplitude"][name])
-    if amp.size == 0 or "regime" not in hbm:
-        return ""
-    return REGIME_NAMES[int(regime_of_point(hbm["regime"])[int(np.nanargmax(amp))])]
+def _peak(hbm: dict[str, Any], name: str) -> tuple[float | None, str]:
+    """(largest amplitude, impact regime there) of one output on a branch."""
+    amp = np.asarray(hbm["amplitude"][name], dtype=float)
+    if not np.isfinite(amp).any():
+        return None, ""
+    k = int(np.nanargmax(amp))
+    ranks = regime_of_point(hbm["regime"]) if "regime" in hbm else np.zeros(0, dtype=int)
+    return float(amp[k]), REGIME_NAMES[int(ranks[k])] if ranks.size > k else ""
 
 
 def jump_table(cases: list[CaseRecord], outputs: list[str]) -> list[dict[str, Any]]:
@@ -62,7 +65,7 @@ def jump_table(cases: list[CaseRecord], outputs: list[str]) -> list[dict[str, An
         for name in outputs:
             if name not in hbm.get("amplitude", {}):
                 continue
-            regime = _peak_regime(hbm, name)
+            peak, regime = _peak(hbm, name)
             pairs = _pairs(_fold_list(hbm, name)) or [(None, None)]
             for up, down in pairs:
                 width = abs(up["omega"] - down["omega"]) if up and down else None
@@ -75,7 +78,7 @@ def jump_table(cases: list[CaseRecord], outputs: list[str]) -> list[dict[str, An
                     "jump_down_before": down["before"] if down else None,
                     "jump_down_after": down["after"] if down else None,
                     "dual_valued_width": width,
-                    "peak_amplitude": float(np.nanmax(hbm["amplitude"][name])),
+                    "peak_amplitude": peak,
                     "regime_at_peak": regime,
                 })
     return rows

@@ -38,20 +38,22 @@ def to_si(value: Any, si_unit: str) -> float:
     if not isinstance(value, str):
         raise UnitError(f"expected a number or a '<number> <unit>' string, got {type(value).__name__}")
     try:  # YAML 1.1 reads 0.3e8 as a string: a bare number is still SI
-        return to_si(float(value), si_unit)
+        number = float(value)
     except ValueError:
-        pass
+        number = None
+    if number is not None:
+        return to_si(number, si_unit)
     ureg = _registry()
-    import pint
-
     try:
         quantity = ureg.Quantity(value.strip())
-    except (pint.errors.UndefinedUnitError, pint.errors.DefinitionSyntaxError,
-            AttributeError, TypeError, ValueError, SyntaxError) as err:
+    except Exception as err:  # noqa: BLE001 - pint raises many types for bad text
         raise UnitError(f"cannot read {value!r} as a quantity ({err})") from None
     target = ureg.Quantity(1.0, _pint_expression(si_unit))
     if not isinstance(quantity, ureg.Quantity):
-        return float(quantity)
+        raise UnitError(f"cannot read {value!r} as a quantity")
+    if si_unit == "1" and not quantity.unitless:
+        # pint treats angles as dimensionless; a ratio given in degrees is a mistake.
+        raise UnitError(f"{value!r} has {quantity.units:~}, expected a plain number")
     if quantity.dimensionality != target.dimensionality:
         got = f"{quantity.units:~}" or "no unit"
         raise UnitError(f"{value!r} has {got}, expected a value in {si_unit}")

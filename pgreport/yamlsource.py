@@ -61,21 +61,30 @@ def format_path(path: PathKey) -> str:
     return out
 
 
-def _walk(node: yaml.Node, path: PathKey, smap: SourceMap) -> None:
+def _walk(node: yaml.Node, path: PathKey, smap: SourceMap, active: set[int] | None = None) -> None:
+    active = set() if active is None else active
+    if id(node) in active:  # an alias that contains itself
+        raise smap.error(path, "recursive YAML alias")
     smap.lines.setdefault(path, node.start_mark.line + 1)
+    if not isinstance(node, (yaml.MappingNode, yaml.SequenceNode)):
+        return
+    active.add(id(node))
     if isinstance(node, yaml.MappingNode):
         seen: set[Any] = set()
         for key_node, value_node in node.value:
+            if not isinstance(key_node, yaml.ScalarNode):
+                raise smap.error(path, f"keys must be plain names (line {key_node.start_mark.line + 1})")
             key = key_node.value
             if key in seen:
                 raise smap.error(path + (key,), f"duplicate key {key!r} "
                                  f"(also on line {smap.lines[path + (key,)]})")
             seen.add(key)
             smap.lines[path + (key,)] = key_node.start_mark.line + 1
-            _walk(value_node, path + (key,), smap)
-    elif isinstance(node, yaml.SequenceNode):
+            _walk(value_node, path + (key,), smap, active)
+    else:
         for index, item in enumerate(node.value):
-            _walk(item, path + (index,), smap)
+            _walk(item, path + (index,), smap, active)
+    active.discard(id(node))
 
 
 def load_yaml(text: str, source: str = "") -> tuple[Any, SourceMap]:
@@ -92,6 +101,8 @@ def load_yaml(text: str, source: str = "") -> tuple[Any, SourceMap]:
         raise StudyInputError("", f"YAML syntax error: {err.problem or err}", source, line) from None
     except yaml.YAMLError as err:
         raise StudyInputError("", f"YAML error: {err}", source) from None
+    except RecursionError:
+        raise StudyInputError("", "YAML nesting too deep", source) from None
     return data, smap
 
 
@@ -99,6 +110,6 @@ def read_yaml_file(path: str | Path) -> tuple[Any, SourceMap]:
     p = Path(path)
     try:
         text = p.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as err:
+    except (OSError, UnicodeDecodeError, ValueError) as err:
         raise StudyInputError("", f"cannot read study file: {err}", str(p)) from None
     return load_yaml(text, str(p))

@@ -159,11 +159,32 @@ def test_per_mesh_override_changes_only_that_mesh():
         assert elements[name].half_gap == base[name].half_gap
 
 
-def test_unbalanced_load_still_gives_a_regular_elastic_system():
-    p = P.replace(T_l=1.5 * 2 * P.T_h * (P.module * (P.z_s + P.z_p) / 2) / (P.module * P.z_s / 2))
+def test_unbalanced_load_accelerates_only_the_rigid_mode():
+    """With T_l != 2 T_h r_bc / r_bs the rigid mode accelerates by
+    r^T F / r^T M r; what is left is exactly the elastic motion of the
+    reduced system."""
+    r_bs, r_bc = P.module * P.z_s * math.cos(P.alpha) / 2, P.module * (P.z_s + P.z_p) * math.cos(P.alpha) / 2
+    p = P.replace(T_l=1.5 * 2 * P.T_h * r_bc / r_bs)
     model = pg.PlanetaryModel(p)
-    assert model.natural_frequencies().size == 2 * P.n + 2
+    s = ref.build(p)
     assert model.derived["P_l"] == pytest.approx(1.5 * 2 * model.derived["P_h"])
+    rigid_rate = s.rigid @ s.F / (s.rigid @ s.M @ s.rigid)
+    assert abs(rigid_rate) > 0
+    rng = np.random.default_rng(5)
+    q, v = 6 * rng.standard_normal(model.system.dofs), rng.standard_normal(model.system.dofs)
+    Phi, omega, tau = model.physical_basis, 1.1, 3.7
+    dydt = np.asarray(model.system.rhs(tau, np.concatenate([q, v]), omega))
+    a_phys = ref.acceleration(s, Phi @ q * P.b_c, Phi @ v * P.b_c * s.omega_n, tau / s.omega_n,
+                              omega * s.omega_n)
+    assert s.rigid @ s.M @ a_phys / (s.rigid @ s.M @ s.rigid) == pytest.approx(rigid_rate, rel=1e-9)
+    elastic = a_phys - rigid_rate * s.rigid
+    np.testing.assert_allclose(Phi @ dydt[model.system.dofs:] * P.b_c * s.omega_n**2, elastic,
+                               rtol=1e-9, atol=1e-9 * np.abs(elastic).max())
+
+
+def test_output_names_match_the_parameters_helper():
+    for n in (1, 3, 5):
+        assert pg.PlanetaryModel(P.replace(n=n)).output_names == P.replace(n=n).output_names
 
 
 def test_ceres_is_linked():

@@ -76,6 +76,22 @@ CASES = [
     ("phasing-unknown-choice", _with(("model", "overrides"), {"mesh_phasing": "random"}),
      "model.overrides.mesh_phasing"),
     ("output-path-unwritable", None, "report.output"),
+    ("output-path-nul", _with(("report", "output"), "bad\0name"), "report.output"),
+    ("complex-key", "? [a, b]\n: 1\nname: x\nstudies: [{name: s}]\n", "keys must be plain names"),
+    ("recursive-alias", "name: &a [*a]\nstudies: [{name: s}]\n", "name"),
+    ("pint-injection", _with(("model", "overrides"), {"T_h": "__import__('os')"}), "model.overrides.T_h"),
+    ("ratio-in-degrees", _with(("model", "overrides"), {"zeta": "20 deg"}), "model.overrides.zeta"),
+    ("too-many-planets", _with(("studies", 0), {"name": "n", "parameter": "n", "values": [1e30]}),
+     "studies[0].values[0]"),
+    ("too-many-cases", _with(("studies", 1, "grid"), {"T_h": {"range": {"start": 1, "stop": 2, "num": 10000}},
+                                                      "e": {"range": {"start": 1, "stop": 2, "num": 10000}}}),
+     "studies[1]: 100000000 cases"),
+    ("range-unknown-path", _with(("studies", 0), {"name": "z", "parameter": "zork",
+                                                  "range": {"start": 1, "stop": 2, "num": 2}}),
+     "studies[0].parameter"),
+    ("study-name-dots", _with(("studies", 0, "name"), ".."), "studies[0].name"),
+    ("curve-malformed", _with(("model", "overrides"), {"stiffness_curve_sp": [1, 2, 3]}),
+     "model.overrides.stiffness_curve_sp"),
 ]
 
 
@@ -138,6 +154,36 @@ def test_variants_combine_model_and_solver_changes(tmp_path):
     assert cases[1].params.e_sp_a == pytest.approx(4 * cases[1].params.b_c)
 
 
+def test_other_commands_reject_bad_input_with_exit_2(tmp_path, capsys):
+    blocker = tmp_path / "a-file"
+    blocker.write_text("x")
+    assert main(["run", str(STUDIES / "small.yaml"), "-q", "-o", str(blocker / "out")]) == 2
+    assert "--out" in capsys.readouterr().err
+    (tmp_path / "broken").mkdir()
+    (tmp_path / "broken" / "study.json").write_text("{not json")
+    assert main(["render", str(tmp_path / "broken")]) == 2
+    assert "no readable stored study" in capsys.readouterr().err
+    assert main(["render", str(tmp_path / "nothing-here")]) == 2
+    capsys.readouterr()
+    for bad in ("per_mesh={'rp1': 5}", "per_mesh=[1]", "stiffness_curve_sp=5", "khat=2"):
+        assert main(["model", bad]) == 2, bad
+        err = capsys.readouterr().err
+        assert bad.split("=")[0] in err and "Traceback" not in err
+
+
+def test_model_command_accepts_units_and_paths(capsys):
+    assert main(["model", "T_h=500 N m", "khat.rp1=0.4", "e=2"]) == 0
+    out = capsys.readouterr().out
+    assert "T_h" in out and "per_mesh" in out
+
+
+def test_unreachable_scheduler_exits_2(tmp_path, capsys):
+    path = tmp_path / "s.yaml"
+    path.write_text(_with(("report", "output"), str(tmp_path / "out")))
+    assert main(["run", str(path), "-q", "--scheduler", "tcp://127.0.0.1:9"]) == 2
+    assert "cannot reach the Dask scheduler" in capsys.readouterr().err
+
+
 def test_valid_study_validates(capsys):
     assert main(["validate", str(STUDIES / "small.yaml")]) == 0
     assert "6 cases" in capsys.readouterr().out
@@ -169,6 +215,20 @@ def _paths(node, prefix=()):
 
 
 ALL_PATHS = [p for p in _paths(VALID) if p]
+
+
+TEXT = (STUDIES / "small.yaml").read_text()
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(st.integers(0, len(TEXT) - 1), st.integers(0, 20), st.text(alphabet=" \t\n:-[]{}&*!?|>'\"#%@`,0123456789abcdeEnN.", max_size=12))
+def test_text_mutations_never_raise(tmp_path, position, cut, insert):
+    """Junk spliced into the YAML text itself (tabs, aliases, brackets, ...)."""
+    text = TEXT[:position] + insert + TEXT[position + cut:]
+    text = text.replace("output: report", f"output: {tmp_path / 'never'}")
+    path = tmp_path / "mutated.yaml"
+    path.write_text(text)
+    assert main(["validate", str(path)]) in (0, 2)
 
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])

@@ -167,6 +167,28 @@ def test_dask_local_cluster_gives_the_same_results(tmp_path):
         np.testing.assert_array_equal(a.data["linear"]["amplitude"]["X_sd1"], b.data["linear"]["amplitude"]["X_sd1"])
 
 
+def test_identical_cases_of_two_studies_are_both_stored(tmp_path):
+    """The base case of one study equals the e = 2 case of another: computed
+    once, stored for both (locally and on Dask)."""
+    distributed = pytest.importorskip("distributed")
+    data = {"name": "dup", "solver": {"hbm": {"enabled": False}, "linear": {"points": 20}}, "outputs": ["X_sd1"],
+            "studies": [{"name": "a"}, {"name": "b", "parameter": "e", "values": [2.0, 0.2]}]}
+    study = pg.study_from_dict({**data, "report": {"output": str(tmp_path / "l")}})
+    local = run_study(study, tmp_path / "l", jobs=1, progress=False)
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster:
+        remote = run_study(study, tmp_path / "d", scheduler=cluster.scheduler_address, progress=False)
+    for results in (local, remote):
+        assert [c.status for c in results.cases] == ["ok", "ok", "ok"]
+        assert results.study("a")[0].key == results.study("b")[0].key
+
+
+def test_output_files_get_the_usual_permissions(finished_run):
+    out, _ = finished_run
+    for path in [out / "index.html", out / "study.json", next((out / "results").rglob("*.h5"))]:
+        assert path.stat().st_mode & 0o044 == 0o044, path  # readable by group and others (umask 022)
+
+
 def test_python_api_builds_runs_and_tabulates(tmp_path):
     study = pg.study_from_dict({
         "name": "api",
@@ -177,7 +199,7 @@ def test_python_api_builds_runs_and_tabulates(tmp_path):
     })
     results = pg.run(study, jobs=1, progress=False)
     ds = results.to_xarray("linear")
-    assert ds["X_sd1"].shape == (2, 30)
+    assert ds["X_sd1"].shape == (2, 30) and ds["omega"].shape == (2, 30)
     df = results.to_dataframe("linear")
     assert set(df["case"]) == {"T_h=50 N m", "T_h=100.0"}
     svg, rows = pg.figures.frequency_response(results.study("load"), "X_sd1")
