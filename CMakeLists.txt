@@ -28,6 +28,10 @@ add_library(pg_core STATIC
   cpp/src/ceres_check.cpp
   cpp/src/fourier_series.cpp
   cpp/src/gear_pair.cpp
+  cpp/src/integrator.cpp
+  cpp/src/integrator_steady.cpp
+  cpp/src/integrator_system.cpp
+  cpp/src/integrator_tableau.cpp
   cpp/src/linear_analysis.cpp
   cpp/src/planetary.cpp
   cpp/src/system.cpp
@@ -45,6 +49,7 @@ if(PG_BUILD_PYTHON)
     cpp/bindings/bind_system.cpp
     cpp/bindings/bind_models.cpp
     cpp/bindings/bind_linear.cpp
+    cpp/bindings/bind_integrator.cpp
   )
   target_link_libraries(_core PRIVATE pg_core)
   target_compile_definitions(_core PRIVATE PG_VERSION="${PROJECT_VERSION}")
@@ -58,6 +63,7 @@ if(PG_BUILD_TESTS)
     cpp/tests/test_fourier_series.cpp
     cpp/tests/test_system.cpp
     cpp/tests/test_planetary.cpp
+    cpp/tests/test_integrator.cpp
   )
   target_link_libraries(pg_tests PRIVATE pg_core GTest::gtest_main)
   include(GoogleTest)

@@ -1,0 +1,105 @@
+// Bindings of the time integrator: options, results, steady state, sweep.
+// Type conversion only; the Python API is pgreport.integrate.
+#include <pybind11/complex.h>
+#include <pybind11/eigen.h>
+#include <pybind11/functional.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "pg/integrator_steady.hpp"
+#include "register.hpp"
+
+namespace py = pybind11;
+
+namespace pg::bindings {
+
+void register_integrator(py::module_& m) {
+  py::class_<StepperOptions>(m, "StepperOptions")
+      .def(py::init<>())
+      .def_property(
+          "method", [](const StepperOptions& o) { return rk_method_name(o.method); },
+          [](StepperOptions& o, const std::string& name) {
+            o.method = rk_method_from_name(name);
+          })
+      .def_readwrite("rtol", &StepperOptions::rtol)
+      .def_readwrite("atol", &StepperOptions::atol)
+      .def_readwrite("first_step", &StepperOptions::first_step)
+      .def_readwrite("max_step", &StepperOptions::max_step)
+      .def_readwrite("max_steps", &StepperOptions::max_steps)
+      .def_readwrite("safety", &StepperOptions::safety)
+      .def_readwrite("min_factor", &StepperOptions::min_factor)
+      .def_readwrite("max_factor", &StepperOptions::max_factor)
+      .def("validate", &StepperOptions::validate);
+
+  py::class_<SteadyStateOptions>(m, "SteadyStateOptions")
+      .def(py::init<>())
+      .def_readwrite("stepper", &SteadyStateOptions::stepper)
+      .def_readwrite("locate_events", &SteadyStateOptions::locate_events)
+      .def_readwrite("min_transient_periods", &SteadyStateOptions::min_transient_periods)
+      .def_readwrite("max_transient_periods", &SteadyStateOptions::max_transient_periods)
+      .def_readwrite("steady_tol", &SteadyStateOptions::steady_tol)
+      .def_readwrite("max_period_multiple", &SteadyStateOptions::max_period_multiple)
+      .def_readwrite("samples_per_period", &SteadyStateOptions::samples_per_period)
+      .def_readwrite("sample_repeats", &SteadyStateOptions::sample_repeats)
+      .def_readwrite("nonperiodic_sample_periods",
+                     &SteadyStateOptions::nonperiodic_sample_periods)
+      .def_readwrite("floquet", &SteadyStateOptions::floquet)
+      .def("validate", &SteadyStateOptions::validate);
+
+  py::class_<IntegrationCounters>(m, "IntegrationCounters")
+      .def_readonly("steps", &IntegrationCounters::steps)
+      .def_readonly("rejected_steps", &IntegrationCounters::rejected_steps)
+      .def_readonly("rhs_evaluations", &IntegrationCounters::rhs_evaluations)
+      .def_readonly("switches", &IntegrationCounters::switches);
+
+  py::class_<ContactEvents>(m, "ContactEvents")
+      .def_readonly("contact_loss", &ContactEvents::contact_loss)
+      .def_readonly("contact_regain", &ContactEvents::contact_regain)
+      .def_readonly("back_collision", &ContactEvents::back_collision)
+      .def_readonly("back_release", &ContactEvents::back_release);
+
+  using R = SteadyStateResult;
+  py::class_<R>(m, "SteadyStateResult")
+      .def_readonly("omega", &R::omega)
+      .def_readonly("period", &R::period)
+      .def_property_readonly("status", [](const R& r) { return steady_status_name(r.status); })
+      .def_readonly("message", &R::message)
+      .def_readonly("period_multiple", &R::period_multiple)
+      .def_readonly("transient_periods", &R::transient_periods)
+      .def_readonly("sampled_periods", &R::sampled_periods)
+      .def_readonly("residual", &R::residual)
+      .def_readonly("start_state", &R::start_state)
+      .def_readonly("final_state", &R::final_state)
+      .def_readonly("outputs", &R::outputs)
+      .def_readonly("deflections", &R::deflections)
+      .def_readonly("poincare", &R::poincare)
+      .def_readonly("contact_fraction", &R::contact_fraction)
+      .def_readonly("back_contact_fraction", &R::back_contact_fraction)
+      .def_readonly("gap_fraction", &R::gap_fraction)
+      .def_readonly("regime", &R::regime)
+      .def_readonly("events", &R::events)
+      .def_readonly("monodromy", &R::monodromy)
+      .def_readonly("floquet_multipliers", &R::floquet_multipliers)
+      .def_readonly("counters", &R::counters);
+
+  py::class_<Trajectory>(m, "Trajectory")
+      .def_readonly("times", &Trajectory::times)
+      .def_readonly("states", &Trajectory::states)
+      .def_property_readonly("status", [](const Trajectory& t) {
+        return t.status == IntegrationStatus::kSuccess ? "success" : "failed";
+      })
+      .def_readonly("message", &Trajectory::message)
+      .def_readonly("events", &Trajectory::events)
+      .def_readonly("counters", &Trajectory::counters);
+
+  m.def("steady_state", &steady_state, py::arg("system"), py::arg("omega"),
+        py::arg("options"), py::arg("y0") = Eigen::VectorXd());
+  m.def("sweep", &sweep, py::arg("system"), py::arg("omegas"), py::arg("options"),
+        py::arg("y0") = Eigen::VectorXd(), py::arg("progress") = nullptr);
+  m.def("integrate_trajectory", &integrate_trajectory, py::arg("system"),
+        py::arg("omega"), py::arg("y0"), py::arg("times"), py::arg("options"));
+  m.def("time_rhs", &time_rhs, py::arg("system"), py::arg("omega"), py::arg("y"),
+        py::arg("calls"), py::arg("variational") = false);
+}
+
+}  // namespace pg::bindings

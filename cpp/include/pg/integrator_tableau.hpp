@@ -1,0 +1,59 @@
+// Explicit embedded Runge-Kutta methods as data (the SciPy _ivp habit: one
+// generic step serves every method; a method is its tableau).
+//
+// Two pairs: Dormand-Prince 5(4) (SciPy RK45, quartic dense output) and
+// DOP853 (Hairer, Norsett & Wanner; 8th order, 5th/3rd order combined error
+// estimate, 7th order dense output from three extra stages).  The constants
+// are generated from SciPy by tools/gen_rk_tableaux.py (BSD-3-Clause).
+#pragma once
+
+#include <string>
+
+#include <Eigen/Core>
+
+namespace pg {
+
+enum class RkMethod { kDormandPrince54, kDop853 };
+
+// How the local error of a step is estimated from the stages.
+enum class RkErrorEstimate {
+  kEmbedded,       // err = h * K e (difference of the embedded pair)
+  kDop853Combined  // Hairer's combination of the 5th and 3rd order estimates
+};
+
+// How the interpolant of an accepted step is built.
+enum class RkDenseOutput {
+  kPolynomial,  // y(t0 + x h) = y0 + h K P [x, x^2, ..., x^p]
+  kDop853       // extra stages, then Hairer's nested form (SciPy Dop853DenseOutput)
+};
+
+struct RkTableau {
+  std::string name;
+  int order = 0;            // order of the propagated solution
+  int error_order = 0;      // order of the error estimator (sets the exponent)
+  int stages = 0;           // s; stage s (index) is f(t + h, y_new) (FSAL)
+  Eigen::VectorXd c;        // s
+  Eigen::MatrixXd a;        // s x s, strictly lower triangular
+  Eigen::VectorXd b;        // s
+  Eigen::VectorXd e;        // s + 1: error weights (embedded / DOP853's E5)
+  Eigen::VectorXd e3;       // s + 1: DOP853's E3 (empty otherwise)
+  RkErrorEstimate error_kind = RkErrorEstimate::kEmbedded;
+  RkDenseOutput dense_kind = RkDenseOutput::kPolynomial;
+  Eigen::MatrixXd p;        // (s + 1) x power: polynomial dense output
+  Eigen::VectorXd c_extra;  // extra dense-output stages (DOP853)
+  Eigen::MatrixXd a_extra;  // extra x (s + 1 + extra)
+  Eigen::MatrixXd d;        // (power - 3) x (s + 1 + extra) (DOP853)
+  int interpolator_power = 0;
+
+  int extra_stages() const { return static_cast<int>(c_extra.size()); }
+  int total_stages() const { return stages + 1 + extra_stages(); }
+};
+
+// The tableau of a method (built once, immutable).
+const RkTableau& rk_tableau(RkMethod method);
+
+// "dp54" / "dop853" <-> RkMethod; throws std::invalid_argument on unknown names.
+RkMethod rk_method_from_name(const std::string& name);
+std::string rk_method_name(RkMethod method);
+
+}  // namespace pg
