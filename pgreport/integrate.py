@@ -173,7 +173,7 @@ class SteadyState:
     ``minimum``, ``maximum`` over the sampled window.  Per mesh: ``regime``
     ("none" / "single" / "double", MODEL.md section 7), ``contact_fraction``
     (drive-flank contact, |delta| > b with delta > 0), ``back_contact_fraction``,
-    ``gap_fraction``, ``events`` (counts of contact_loss, contact_regain,
+    ``gap_fraction`` (NaN and regime "unknown" if the point failed), ``events`` (counts of contact_loss, contact_regain,
     back_collision, back_release over the window).
     """
 
@@ -238,12 +238,19 @@ def _analyse(model: Model, r: Any, o: SteadyStateOptions, seconds: float) -> Ste
         phasors = np.full((len(names), len(orders)), np.nan + 0j)
         fundamental, lo, hi, mean = nan + 0j, nan, nan, nan
     n = model.system.dofs
-    theta0 = np.asarray(model.system.output_map) @ np.asarray(r.poincare)[:n] - (
+    poincare = np.asarray(r.poincare).reshape(2 * n, -1)
+    theta0 = np.asarray(model.system.output_map) @ poincare[:n] - (
         np.asarray(model.system.output_excitation)
         @ np.array([e.excitation.value(0.0) for e in model.system.elements]))[:, None]
-    ev = r.events
     kinds = ("contact_loss", "contact_regain", "back_collision", "back_release")
-    counts = {k: np.asarray(getattr(ev, k)) for k in kinds}
+    m_count = len(meshes)
+
+    def per_mesh(values: Any, fill: Any) -> np.ndarray:
+        a = np.asarray(values)
+        return a if a.shape == (m_count,) else np.full(m_count, fill)  # failed early
+
+    counts = {k: per_mesh(getattr(r.events, k), 0) for k in kinds}
+    regimes = [_REGIMES[int(g)] if g >= 0 else "unknown" for g in per_mesh(r.regime, -1)]
     c = r.counters
     fm = np.asarray(r.floquet_multipliers) if o.floquet and periodic else None
     samples = outputs.shape[1]
@@ -259,14 +266,14 @@ def _analyse(model: Model, r: Any, o: SteadyStateOptions, seconds: float) -> Ste
         harmonic_orders=orders[: phasors.shape[1]],
         peak_to_peak=dict(zip(names, map(float, hi - lo))),
         minimum=dict(zip(names, map(float, lo))), maximum=dict(zip(names, map(float, hi))),
-        regime={m: _REGIMES[int(g)] for m, g in zip(meshes, np.asarray(r.regime))},
-        contact_fraction=dict(zip(meshes, map(float, np.asarray(r.contact_fraction)))),
-        back_contact_fraction=dict(zip(meshes, map(float, np.asarray(r.back_contact_fraction)))),
-        gap_fraction=dict(zip(meshes, map(float, np.asarray(r.gap_fraction)))),
+        regime=dict(zip(meshes, regimes)),
+        contact_fraction=dict(zip(meshes, map(float, per_mesh(r.contact_fraction, np.nan)))),
+        back_contact_fraction=dict(zip(meshes, map(float, per_mesh(r.back_contact_fraction, np.nan)))),
+        gap_fraction=dict(zip(meshes, map(float, per_mesh(r.gap_fraction, np.nan)))),
         events={m: {k: int(counts[k][j]) for k in kinds} for j, m in enumerate(meshes)},
         floquet_multipliers=fm, monodromy=np.asarray(r.monodromy) if fm is not None else None,
         start_state=np.asarray(r.start_state), final_state=np.asarray(r.final_state),
-        poincare=np.asarray(r.poincare),
+        poincare=poincare,
         poincare_outputs={k: theta0[i] for i, k in enumerate(names)},
         steps=int(c.steps), rejected_steps=int(c.rejected_steps),
         rhs_evaluations=int(c.rhs_evaluations), switches=int(c.switches), seconds=seconds,

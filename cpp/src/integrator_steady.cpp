@@ -57,23 +57,32 @@ double periodic_residual(const std::vector<Eigen::VectorXd>& history, int k,
   return q <= 0.0 ? r : std::max(r, r * q / (1.0 - q));
 }
 
-// The smallest P whose residual passes (0: none).  A multiple accepted
-// through the extrapolation is reduced to a divisor whose plain return gap
-// is already at the tolerance (multipliers near -1 make P = 2 pass first).
+bool passes(const std::vector<Eigen::VectorXd>& history, int k, int P,
+            const SteadyStateOptions& o) {
+  if (k < 2 * P) return false;
+  const double floor = std::max(0.01 * o.steady_tol, 1e-13);
+  return periodic_residual(history, k, P) <= o.steady_tol ||
+         relative_gap(history[k], history[k - P]) <= floor;
+}
+
+// The smallest P whose residual passes after period k and after k - 1 (one
+// pass can be a coincidence: a decaying mode whose multiplier^P is near 1
+// makes the P-return gap small before the transient has gone).  A multiple
+// is reduced to a divisor whose return gap is already near tolerance
+// (multipliers near -1 make P = 2 pass before P = 1).
 int detect_period(const std::vector<Eigen::VectorXd>& history, int k,
                   const SteadyStateOptions& o, double& residual) {
-  const double floor = std::max(0.01 * o.steady_tol, 1e-13);
-  for (int P = 1; P <= o.max_period_multiple && 2 * P <= k; ++P) {
+  for (int P = 1; P <= o.max_period_multiple; ++P) {
+    if (!passes(history, k, P, o) || !passes(history, k - 1, P, o)) continue;
     const double r = relative_gap(history[k], history[k - P]);
-    const double est = periodic_residual(history, k, P);
-    if (est > o.steady_tol && r > floor) continue;
     for (int d = 1; d < P; ++d) {
-      if (P % d == 0 && relative_gap(history[k], history[k - d]) <= 10 * o.steady_tol) {
-        residual = relative_gap(history[k], history[k - d]);
+      const double rd = relative_gap(history[k], history[k - d]);
+      if (P % d == 0 && rd <= std::max(10 * o.steady_tol, 1e3 * r)) {
+        residual = rd;
         return d;
       }
     }
-    residual = std::min(est, r);
+    residual = std::min(periodic_residual(history, k, P), r);
     return P;
   }
   return 0;
