@@ -104,6 +104,8 @@ class SteadyStateOptions:
     sample_repeats: int = 1
     nonperiodic_sample_periods: int = 32
     floquet: bool = False
+    #: Time the RHS calls (``SteadyState.rhs_seconds``; for benchmarks).
+    profile_rhs: bool = False
     #: Harmonics of Omega reported (Python side).
     harmonics: int = 8
     #: Keep the resampled time series in the result.
@@ -116,11 +118,11 @@ class SteadyStateOptions:
     def __post_init__(self) -> None:
         if not isinstance(self.stepper, StepperOptions):
             raise ParameterError("stepper", "must be a StepperOptions")
-        for name in ("locate_events", "floquet", "time_series"):
+        for name in ("locate_events", "floquet", "time_series", "profile_rhs"):
             if not isinstance(getattr(self, name), bool):
                 raise ParameterError(name, f"must be True or False (got {getattr(self, name)!r})")
         for f in dataclasses.fields(self):
-            if f.name in ("stepper", "locate_events", "floquet", "time_series"):
+            if f.name in ("stepper", "locate_events", "floquet", "time_series", "profile_rhs"):
                 continue
             _check_number(f.name, getattr(self, f.name), integer=f.name not in ("steady_tol", "jump_threshold"))
         if self.harmonics < 1:
@@ -208,13 +210,14 @@ class SteadyState:
     rejected_steps: int
     rhs_evaluations: int
     switches: int
-    seconds: float
+    seconds: float              # wall time of the C++ computation
+    rhs_seconds: float          # time inside RHS calls (profile_rhs=True), else 0
     time: np.ndarray | None = None               # tau of the samples (time_series=True)
     series: dict[str, np.ndarray] | None = None  # outputs at ``time``
     deflection: dict[str, np.ndarray] | None = None  # delta_j at ``time``
 
 
-def _analyse(model: Model, r: Any, o: SteadyStateOptions, seconds: float) -> SteadyState:
+def _analyse(model: Model, r: Any, o: SteadyStateOptions) -> SteadyState:
     """Named statistics of one C++ SteadyStateResult."""
     names, meshes = model.output_names, model.mesh_names
     outputs = np.asarray(r.outputs)
@@ -276,7 +279,8 @@ def _analyse(model: Model, r: Any, o: SteadyStateOptions, seconds: float) -> Ste
         poincare=poincare,
         poincare_outputs={k: theta0[i] for i, k in enumerate(names)},
         steps=int(c.steps), rejected_steps=int(c.rejected_steps),
-        rhs_evaluations=int(c.rhs_evaluations), switches=int(c.switches), seconds=seconds,
+        rhs_evaluations=int(c.rhs_evaluations), switches=int(c.switches), seconds=float(r.seconds),
+        rhs_seconds=float(r.rhs_seconds),
         time=time_axis if o.time_series else None,
         series={k: outputs[i].copy() for i, k in enumerate(names)} if o.time_series else None,
         deflection=({m: np.asarray(r.deflections)[j].copy() for j, m in enumerate(meshes)}
@@ -314,9 +318,8 @@ def steady_state(model: Model, omega: float, options: SteadyStateOptions | None 
     _check_number("omega", omega)
     if not (math.isfinite(omega) and omega > 0):
         raise ParameterError("omega", f"must be finite and > 0 (got {omega!r})")
-    start = time.perf_counter()
     r = _core.steady_state(model.system, float(omega), o.to_core(), _initial(model, y0))
-    return _analyse(model, r, o, time.perf_counter() - start)
+    return _analyse(model, r, o)
 
 
 @dataclass(frozen=True)
@@ -396,12 +399,9 @@ def sweep(model: Model, omegas: Sequence[float] | np.ndarray, direction: Literal
     if grid.size == 0 or not np.all(np.isfinite(grid)) or np.any(grid <= 0):
         raise ParameterError("omegas", "must be a non-empty array of finite values > 0")
     points: list[SteadyState] = []
-    last = [time.perf_counter()]
 
     def on_point(i: int, r: Any) -> bool:
-        now = time.perf_counter()
-        points.append(_analyse(model, r, o, now - last[0]))
-        last[0] = now
+        points.append(_analyse(model, r, o))
         if progress is None:
             return True
         return progress(i, len(grid), points[-1]) is not False

@@ -244,3 +244,17 @@ def test_options_are_validated_with_names():
         integrate.sweep(pg.GearPairModel(), [1.0], direction="sideways")
     o = integrate.SteadyStateOptions().with_overrides(rtol=1e-7, floquet=True)
     assert o.stepper.rtol == 1e-7 and o.floquet
+
+
+def test_subharmonic_motion_is_detected_on_the_small_branch():
+    # Gear pair, upward sweep to Omega = 0.6 (just below the jump-up): the
+    # small-branch motion repeats after two excitation periods.
+    sw = integrate.sweep(pg.GearPairModel(), [0.5, 0.55, 0.6], floquet=True)
+    p = sw.points[-1]
+    assert p.periodic and p.period_multiple == 2, p.message
+    np.testing.assert_allclose(p.harmonic_orders[:3], [0.0, 0.5, 1.0])
+    assert abs(p.harmonics["x"][1]) > 1e-4  # the Omega/2 component exists
+    assert p.amplitude["x"] == pytest.approx(abs(p.harmonics["x"][2]))  # at Omega
+    first, second, third = p.poincare_outputs["x"]
+    assert abs(first - second) > 1e-3 and third == pytest.approx(first, abs=1e-7)
+    assert np.all(np.abs(p.floquet_multipliers) < 1)  # stable over 2 T

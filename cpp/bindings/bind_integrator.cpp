@@ -44,6 +44,7 @@ void register_integrator(py::module_& m) {
       .def_readwrite("nonperiodic_sample_periods",
                      &SteadyStateOptions::nonperiodic_sample_periods)
       .def_readwrite("floquet", &SteadyStateOptions::floquet)
+      .def_readwrite("profile_rhs", &SteadyStateOptions::profile_rhs)
       .def("validate", &SteadyStateOptions::validate);
 
   py::class_<IntegrationCounters>(m, "IntegrationCounters")
@@ -80,7 +81,9 @@ void register_integrator(py::module_& m) {
       .def_readonly("events", &R::events)
       .def_readonly("monodromy", &R::monodromy)
       .def_readonly("floquet_multipliers", &R::floquet_multipliers)
-      .def_readonly("counters", &R::counters);
+      .def_readonly("counters", &R::counters)
+      .def_readonly("rhs_seconds", &R::rhs_seconds)
+      .def_readonly("seconds", &R::seconds);
 
   py::class_<Trajectory>(m, "Trajectory")
       .def_readonly("times", &Trajectory::times)

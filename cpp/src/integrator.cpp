@@ -110,29 +110,30 @@ double RkIntegrator::initial_step(double t_end) {
 double RkIntegrator::try_step(double h) {
   const int s = tab_.stages;
   for (int i = 1; i < s; ++i) {
+    // Scaled products are evaluated by gemv without temporaries.
     y_tmp_ = y_;
-    y_tmp_.noalias() += (h * k_.leftCols(i)) * tab_.a.row(i).head(i).transpose();
+    y_tmp_.noalias() += h * (k_.leftCols(i) * tab_.a.row(i).head(i).transpose());
     problem_.rhs(t_ + tab_.c[i] * h, y_tmp_, k_.col(i));
   }
   y_new_ = y_;
-  y_new_.noalias() += (h * k_.leftCols(s)) * tab_.b;
+  y_new_.noalias() += h * (k_.leftCols(s) * tab_.b);
   problem_.rhs(t_ + h, y_new_, k_.col(s));
   counters_.rhs_evaluations += s;
   return error_norm(h);
 }
 
-double RkIntegrator::error_norm(double h) const {
+double RkIntegrator::error_norm(double h) {
   const int s1 = tab_.stages + 1;
-  Eigen::ArrayXd scale =
+  scale_.array() =
       options_.atol + options_.rtol * y_.array().abs().max(y_new_.array().abs());
-  const Eigen::ArrayXd e = (k_.leftCols(s1) * tab_.e).array() / scale;
+  err_.noalias() = k_.leftCols(s1) * tab_.e;
+  const double e5n = (err_.array() / scale_.array()).square().sum();
   if (tab_.error_kind == RkErrorEstimate::kEmbedded) {
-    return std::abs(h) * std::sqrt(e.square().mean());
+    return std::abs(h) * std::sqrt(e5n / n_);
   }
   // DOP853: err = |h| |e5|^2 / sqrt(n (|e5|^2 + 0.01 |e3|^2)) (SciPy DOP853).
-  const Eigen::ArrayXd e3 = (k_.leftCols(s1) * tab_.e3).array() / scale;
-  const double e5n = e.square().sum();
-  const double e3n = e3.square().sum();
+  err_.noalias() = k_.leftCols(s1) * tab_.e3;
+  const double e3n = (err_.array() / scale_.array()).square().sum();
   if (e5n == 0.0 && e3n == 0.0) return 0.0;
   return std::abs(h) * e5n / std::sqrt((e5n + 0.01 * e3n) * n_);
 }
@@ -152,10 +153,9 @@ void RkIntegrator::build_dense() {
     }
     counters_.rhs_evaluations += tab_.extra_stages();
     // y_new_ holds the end of the (untruncated) step.
-    const Eigen::VectorXd dy = y_new_ - y_old_;
-    dense_.col(0) = dy;
-    dense_.col(1) = h * k_.col(0) - dy;
-    dense_.col(2) = 2.0 * dy - h * (k_.col(s) + k_.col(0));
+    dense_.col(0) = y_new_ - y_old_;
+    dense_.col(1) = h * k_.col(0) - dense_.col(0);
+    dense_.col(2) = 2.0 * dense_.col(0) - h * (k_.col(s) + k_.col(0));
     dense_.rightCols(tab_.interpolator_power - 3).noalias() =
         h * k_ * tab_.d.transpose();
   }

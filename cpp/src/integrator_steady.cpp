@@ -104,6 +104,7 @@ void sample_window(const System& system, double omega, int periods,
   const double dt = T / N;
   const bool variational = o.floquet && res.status == SteadyStatus::kPeriodic;
   SystemOde ode(system, omega, o.locate_events, variational);
+  ode.set_profiling(o.profile_rhs);
   ode.classify(0.0, res.start_state);
   Eigen::VectorXd y(ode.size());
   y.head(2 * n) = res.start_state;
@@ -148,6 +149,7 @@ void sample_window(const System& system, double omega, int periods,
     res.poincare.col(period + 1) = y.head(2 * n);
   }
   add(res.counters, integ.counters());
+  res.rhs_seconds += ode.rhs_seconds();
   res.final_state = y.head(2 * n);
   res.outputs = std::move(w.outputs);
   res.deflections = std::move(w.deflections);
@@ -218,6 +220,7 @@ SteadyStateResult steady_state(const System& system, double omega,
   require(std::isfinite(omega) && omega > 0.0, "omega must be finite and > 0");
   const int n = system.dofs();
   require(y0.size() == 0 || y0.size() == 2 * n, "y0 must have 2 * dofs entries");
+  const auto start = std::chrono::steady_clock::now();
   SteadyStateResult res;
   res.omega = omega;
   res.period = kTwoPi / omega;
@@ -225,6 +228,7 @@ SteadyStateResult steady_state(const System& system, double omega,
   if (!y.allFinite()) y = default_start(system);
 
   SystemOde ode(system, omega, o.locate_events, false);
+  ode.set_profiling(o.profile_rhs);
   ode.classify(0.0, y);
   RkIntegrator integ(ode, o.stepper);
   std::vector<Eigen::VectorXd> history{y};
@@ -249,10 +253,15 @@ SteadyStateResult steady_state(const System& system, double omega,
     if (found > 0) break;
   }
   add(res.counters, integ.counters());
+  res.rhs_seconds = ode.rhs_seconds();
   res.transient_periods = std::min(k, o.max_transient_periods);
   res.start_state = y;
+  const auto finish = [&] {
+    res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
   if (failed) {
     res.final_state = y;
+    finish();
     return res;
   }
   int periods = o.nonperiodic_sample_periods;
@@ -272,6 +281,7 @@ SteadyStateResult steady_state(const System& system, double omega,
   }
   res.sampled_periods = periods;
   sample_window(system, omega, periods, o, res);
+  finish();
   return res;
 }
 

@@ -1,5 +1,7 @@
 #include "pg/integrator_system.hpp"
 
+#include <chrono>
+
 namespace pg {
 
 void ContactEvents::resize(int m) {
@@ -46,6 +48,14 @@ double SystemOde::piece(int j, double delta) const {
 
 void SystemOde::rhs(double t, const Eigen::Ref<const Eigen::VectorXd>& y,
                     Eigen::Ref<Eigen::VectorXd> dydt) {
+  if (!profile_) return evaluate(t, y, dydt);
+  const auto start = std::chrono::steady_clock::now();
+  evaluate(t, y, dydt);
+  rhs_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void SystemOde::evaluate(double t, const Eigen::Ref<const Eigen::VectorXd>& y,
+                         Eigen::Ref<Eigen::VectorXd> dydt) {
   const auto q = y.head(n_);
   const auto v = y.segment(n_, n_);
   system_.evaluate_elements(q, v, omega_ * t, omega_, ws_);

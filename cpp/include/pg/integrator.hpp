@@ -110,7 +110,7 @@ class RkIntegrator {
 
  private:
   double try_step(double h);  // stages, y_new_, f_new_; returns error norm
-  double error_norm(double h) const;
+  double error_norm(double h);
   double initial_step(double t_end);
   void build_dense();
   double locate_switch(int k, double t_new);

@@ -36,6 +36,7 @@ struct SteadyStateOptions {
   int sample_repeats = 1;
   int nonperiodic_sample_periods = 32;
   bool floquet = false;  // monodromy and multipliers of periodic motion
+  bool profile_rhs = false;  // time the RHS calls (SteadyStateResult::rhs_seconds)
   // Throws std::invalid_argument naming the field.
   void validate() const;
 };
@@ -71,6 +72,8 @@ struct SteadyStateResult {
   Eigen::MatrixXd monodromy;  // 2 dofs square, over P periods (if floquet)
   Eigen::VectorXcd floquet_multipliers;  // descending modulus
   IntegrationCounters counters;  // transient + window
+  double rhs_seconds = 0.0;      // time inside RHS calls (if profile_rhs)
+  double seconds = 0.0;          // wall time of the whole computation
 };
 
 // Steady state at frequency omega from y0 (2 dofs; empty: the static

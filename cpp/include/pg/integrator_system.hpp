@@ -57,6 +57,10 @@ class SystemOde : public OdeProblem {
   void deflections(double t, const Eigen::Ref<const Eigen::VectorXd>& y,
                    Eigen::Ref<Eigen::VectorXd> out);
   const System& system() const { return system_; }
+  // Wall time spent inside rhs() when profiling is on (two clock reads per
+  // call, ~2 x 20 ns, are counted as RHS time).
+  void set_profiling(bool on) { profile_ = on; }
+  double rhs_seconds() const { return rhs_seconds_; }
   double omega() const { return omega_; }
 
  private:
@@ -64,7 +68,12 @@ class SystemOde : public OdeProblem {
 
   const System& system_;
   double omega_;
+  void evaluate(double t, const Eigen::Ref<const Eigen::VectorXd>& y,
+                Eigen::Ref<Eigen::VectorXd> dydt);
+
   bool frozen_, variational_;
+  bool profile_ = false;
+  double rhs_seconds_ = 0.0;
   int n_, m_;
   SystemWorkspace ws_;
   Eigen::MatrixXd minv_, minv_k_, minv_c_, minv_g_, g_t_;
