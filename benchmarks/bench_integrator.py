@@ -114,9 +114,8 @@ def overhead(model, omega, state, seconds, nfev):
     return t_rhs, 1.0 - nfev * t_rhs / seconds
 
 
-def planetary(periods: int, rtol: float) -> None:
+def planetary(periods: int, rtol: float, omega: float) -> None:
     m = pg.PlanetaryModel()
-    omega = 1.2
     o = integrate.SteadyStateOptions(max_transient_periods=periods, nonperiodic_sample_periods=8,
                                      samples_per_period=128).with_overrides(rtol=rtol, atol=rtol * 1e-3)
     y0 = np.concatenate([m.static_state().q, np.zeros(m.system.dofs)])
@@ -140,7 +139,7 @@ def planetary(periods: int, rtol: float) -> None:
     sp = solve_ivp(NumpyRhs(m.system, omega), (0, times[-1]), y0, method="DOP853",
                    rtol=o.stepper.rtol, atol=o.stepper.atol, t_eval=times).y
     scale = np.abs(exact).max()
-    print(f"Planetary steady state, Omega = 1.2, rtol = {rtol:g}, atol = {rtol * 1e-3:g}, "
+    print(f"Planetary steady state, Omega = {omega:g}, rtol = {rtol:g}, atol = {rtol * 1e-3:g}, "
           f"transient budget {periods} periods + {ours.sampled_periods} sampled")
     print(f"  status: ours {ours.status} ({ours.transient_periods} periods), scipy periodic={s_periodic}")
     print(f"  time       ours {t_ours:8.3f} s   scipy {t_scipy:8.3f} s   ratio {t_scipy / t_ours:7.1f}x")
@@ -151,7 +150,7 @@ def planetary(periods: int, rtol: float) -> None:
           f"   scipy {np.abs(sp - exact).max() / scale:.2e}")
     print(f"  fundamental amplitudes, max relative difference ours vs scipy: "
           f"{np.max(np.abs(a_ours - np.abs(spec)) / np.maximum(a_ours.max(), 1e-300)):.2e}"
-          "  (non-periodic motion: trajectories separate over the budget)")
+          + ("" if ours.periodic else "  (non-periodic motion: trajectories separate over the budget)"))
     print(f"  ours: overhead beyond RHS evaluations {100 * in_situ:.1f}% of run time (in situ); "
           f"{100 * ovh:.1f}% (RHS timed apart, {t_rhs * 1e9:.0f} ns/eval)")
     print(f"  ours, full default steady-state call: ", end="")
@@ -200,8 +199,9 @@ def main() -> None:
     ap.add_argument("--periods", type=int, default=200, help="planetary transient budget (periods)")
     ap.add_argument("--points", type=int, default=100, help="gear-pair sweep points")
     ap.add_argument("--rtol", type=float, default=1e-9)
+    ap.add_argument("--omega", type=float, default=1.2, help="planetary excitation frequency")
     args = ap.parse_args()
-    planetary(args.periods, args.rtol)
+    planetary(args.periods, args.rtol, args.omega)
     print()
     gear_pair_sweep(args.points, args.rtol)
 

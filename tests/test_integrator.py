@@ -201,9 +201,9 @@ def test_regimes_and_contact_fractions():
     near = integrate.steady_state(g, 0.8, floquet=True)
     assert near.regime["mesh"] in ("single", "double")
     assert near.events["mesh"]["contact_loss"] >= near.period_multiple
-    fractions = (near.contact_fraction["mesh"] + near.gap_fraction["mesh"]
-                 + near.back_contact_fraction["mesh"])
+    fractions = near.contact_fraction["mesh"] + near.gap_fraction["mesh"]
     assert fractions == pytest.approx(1.0, abs=1e-12)
+    assert 0 <= near.back_contact_fraction["mesh"] <= near.contact_fraction["mesh"]
     assert 0 < near.gap_fraction["mesh"] < 1
     assert near.floquet_multipliers is not None and np.all(np.abs(near.floquet_multipliers) < 1)
 

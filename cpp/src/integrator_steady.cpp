@@ -164,15 +164,15 @@ void sample_window(const System& system, double omega, int periods,
     if (o.locate_events) {
       res.back_contact_fraction[j] = w.mode_time(j, 0) / total;
       res.gap_fraction[j] = w.mode_time(j, 1) / total;
-      res.contact_fraction[j] = w.mode_time(j, 2) / total;
+      res.contact_fraction[j] = (w.mode_time(j, 2) + w.mode_time(j, 0)) / total;
     } else {  // no located events: from the samples
       const auto d = res.deflections.row(j).array();
       const double count = static_cast<double>(d.size());
-      res.contact_fraction[j] = (d > gaps[j]).count() / count;
       res.back_contact_fraction[j] = (d < -gaps[j]).count() / count;
-      res.gap_fraction[j] = 1.0 - res.contact_fraction[j] - res.back_contact_fraction[j];
-      if (gaps[j] == 0.0) res.contact_fraction[j] = 1.0, res.gap_fraction[j] = 0.0,
-                          res.back_contact_fraction[j] = 0.0;
+      res.contact_fraction[j] =
+          gaps[j] == 0.0 ? 1.0 : (d > gaps[j]).count() / count + res.back_contact_fraction[j];
+      if (gaps[j] == 0.0) res.back_contact_fraction[j] = 0.0;
+      res.gap_fraction[j] = 1.0 - res.contact_fraction[j];
     }
     const bool gap = res.gap_fraction[j] > 0.0 || res.events.contact_loss[j] > 0;
     const bool back = res.back_contact_fraction[j] > 0.0 || res.events.back_collision[j] > 0;

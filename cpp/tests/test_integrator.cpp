@@ -138,8 +138,8 @@ TEST(SteadyState, GearPairLosesContactNearResonance) {
   ASSERT_NE(r.status, SteadyStatus::kFailed) << r.message;
   EXPECT_GT(r.counters.switches, 0);
   EXPECT_GT(r.events.contact_loss[0], 0);
-  EXPECT_NEAR(r.contact_fraction[0] + r.gap_fraction[0] + r.back_contact_fraction[0],
-              1.0, 1e-12);
+  EXPECT_NEAR(r.contact_fraction[0] + r.gap_fraction[0], 1.0, 1e-12);
+  EXPECT_LE(r.back_contact_fraction[0], r.contact_fraction[0]);
 }
 
 TEST(SteadyState, RejectsBadOptions) {

@@ -62,8 +62,9 @@ struct SteadyStateResult {
   Eigen::MatrixXd outputs;      // outputs x samples
   Eigen::MatrixXd deflections;  // elements x samples (delta_j)
   Eigen::MatrixXd poincare;     // states x (sampled_periods + 1)
-  // Per element, fractions of the window: drive-flank contact (delta > b),
-  // back-flank contact (delta < -b), in the gap.
+  // Per element, fractions of the window: in contact on either flank
+  // (|delta| > b), of which on the back flank (delta < -b), in the gap
+  // (contact + gap = 1).
   Eigen::VectorXd contact_fraction;
   Eigen::VectorXd back_contact_fraction;
   Eigen::VectorXd gap_fraction;
