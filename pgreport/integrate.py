@@ -35,7 +35,7 @@ from .models import Model
 from .parameters import ParameterError
 
 __all__ = ["Jump", "SteadyState", "SteadyStateOptions", "StepperOptions", "Sweep",
-           "steady_state", "sweep"]
+           "steady_state", "sweep", "trajectory"]
 
 _REGIMES = ("none", "single", "double")  # MODEL.md section 7, ImpactRegime order
 

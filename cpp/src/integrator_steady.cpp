@@ -95,6 +95,49 @@ struct Window {
   long next = 0, end = 0;
 };
 
+// Contact fractions and impact regimes (MODEL.md section 7) over the window:
+// exact from the time spent in each mode when the kinks are located, from
+// the samples otherwise.
+void contact_statistics(const System& system, const SteadyStateOptions& o,
+                        const Eigen::MatrixXd& mode_time, SteadyStateResult& res) {
+  const int m = system.num_elements();
+  const double total = mode_time.sum() / std::max(m, 1);
+  res.contact_fraction.setZero(m);
+  res.back_contact_fraction.setZero(m);
+  res.gap_fraction.setZero(m);
+  res.regime.setZero(m);
+  const Eigen::VectorXd& gaps = system.half_gaps();
+  for (int j = 0; j < m; ++j) {
+    if (o.locate_events) {
+      res.back_contact_fraction[j] = mode_time(j, 0) / total;
+      res.contact_fraction[j] = (mode_time(j, 2) + mode_time(j, 0)) / total;
+    } else {
+      const auto d = res.deflections.row(j).array();
+      const double count = static_cast<double>(d.size());
+      res.back_contact_fraction[j] = gaps[j] == 0.0 ? 0.0 : (d < -gaps[j]).count() / count;
+      res.contact_fraction[j] =
+          gaps[j] == 0.0 ? 1.0 : (d > gaps[j]).count() / count + res.back_contact_fraction[j];
+    }
+    res.gap_fraction[j] = 1.0 - res.contact_fraction[j];
+    const bool gap = res.gap_fraction[j] > 0.0 || res.events.contact_loss[j] > 0;
+    const bool back = res.back_contact_fraction[j] > 0.0 || res.events.back_collision[j] > 0;
+    res.regime[j] = static_cast<int>(back ? ImpactRegime::kDouble
+                                          : gap ? ImpactRegime::kSingle
+                                                : ImpactRegime::kNone);
+  }
+}
+
+// Eigenvalues of the monodromy matrix, by descending modulus.
+Eigen::VectorXcd multipliers(const Eigen::MatrixXd& monodromy) {
+  Eigen::EigenSolver<Eigen::MatrixXd> eig(monodromy, false);
+  Eigen::VectorXcd mu = eig.eigenvalues();
+  std::sort(mu.data(), mu.data() + mu.size(),
+            [](const std::complex<double>& a, const std::complex<double>& b) {
+              return std::abs(a) > std::abs(b);
+            });
+  return mu;
+}
+
 void sample_window(const System& system, double omega, int periods,
                    const SteadyStateOptions& o, SteadyStateResult& res) {
   const int n = system.dofs();
@@ -154,41 +197,10 @@ void sample_window(const System& system, double omega, int periods,
   res.outputs = std::move(w.outputs);
   res.deflections = std::move(w.deflections);
   res.events = ode.events();
-  const double total = w.mode_time.sum() / std::max(m, 1);
-  res.contact_fraction.setZero(m);
-  res.back_contact_fraction.setZero(m);
-  res.gap_fraction.setZero(m);
-  res.regime.setZero(m);
-  const Eigen::VectorXd& gaps = system.half_gaps();
-  for (int j = 0; j < m; ++j) {
-    if (o.locate_events) {
-      res.back_contact_fraction[j] = w.mode_time(j, 0) / total;
-      res.gap_fraction[j] = w.mode_time(j, 1) / total;
-      res.contact_fraction[j] = (w.mode_time(j, 2) + w.mode_time(j, 0)) / total;
-    } else {  // no located events: from the samples
-      const auto d = res.deflections.row(j).array();
-      const double count = static_cast<double>(d.size());
-      res.back_contact_fraction[j] = (d < -gaps[j]).count() / count;
-      res.contact_fraction[j] =
-          gaps[j] == 0.0 ? 1.0 : (d > gaps[j]).count() / count + res.back_contact_fraction[j];
-      if (gaps[j] == 0.0) res.back_contact_fraction[j] = 0.0;
-      res.gap_fraction[j] = 1.0 - res.contact_fraction[j];
-    }
-    const bool gap = res.gap_fraction[j] > 0.0 || res.events.contact_loss[j] > 0;
-    const bool back = res.back_contact_fraction[j] > 0.0 || res.events.back_collision[j] > 0;
-    res.regime[j] = static_cast<int>(back ? ImpactRegime::kDouble
-                                          : gap ? ImpactRegime::kSingle
-                                                : ImpactRegime::kNone);
-  }
+  contact_statistics(system, o, w.mode_time, res);
   if (variational && res.status == SteadyStatus::kPeriodic) {
     res.monodromy = Eigen::Map<const Eigen::MatrixXd>(y.data() + 2 * n, 2 * n, 2 * n);
-    Eigen::EigenSolver<Eigen::MatrixXd> eig(res.monodromy, false);
-    Eigen::VectorXcd mu = eig.eigenvalues();
-    std::sort(mu.data(), mu.data() + mu.size(),
-              [](const std::complex<double>& a, const std::complex<double>& b) {
-                return std::abs(a) > std::abs(b);
-              });
-    res.floquet_multipliers = mu;
+    res.floquet_multipliers = multipliers(res.monodromy);
   }
 }
 
