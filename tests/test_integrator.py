@@ -258,3 +258,24 @@ def test_subharmonic_motion_is_detected_on_the_small_branch():
     first, second, third = p.poincare_outputs["x"]
     assert abs(first - second) > 1e-3 and third == pytest.approx(first, abs=1e-7)
     assert np.all(np.abs(p.floquet_multipliers) < 1)  # stable over 2 T
+
+
+@pytest.mark.parametrize("which, omega, tol", [("gear_pair", 0.8, 1e-8), ("planetary", 1.8, 1e-5)])
+def test_monodromy_with_contact_loss_equals_finite_differences(planetary, which, omega, tol):
+    # Variational equations across located kinks (saltation = identity for
+    # the continuous dead-zone force) against central differences of the
+    # period map, step 1e-6 (truncation ~1e-12, kinks ~1e-7 at most).
+    model = pg.GearPairModel() if which == "gear_pair" else planetary
+    s = integrate.steady_state(model, omega, floquet=True, rtol=1e-11, atol=1e-13)
+    assert s.periodic and s.switches > 0 and s.regime[model.mesh_names[0]] != "none"
+    T = s.period_multiple * 2 * math.pi / omega
+    y0 = s.start_state
+    fd = np.zeros((len(y0), len(y0)))
+    for i in range(len(y0)):
+        d = np.zeros(len(y0))
+        d[i] = 1e-6 * max(1.0, abs(y0[i]))
+        a, _ = integrate.trajectory(model, omega, y0 + d, [0, T], rtol=1e-12, atol=1e-14)
+        b, _ = integrate.trajectory(model, omega, y0 - d, [0, T], rtol=1e-12, atol=1e-14)
+        fd[:, i] = (a[:, -1] - b[:, -1]) / (2 * d[i])
+    assert np.abs(fd - s.monodromy).max() <= tol * np.abs(s.monodromy).max()
+    assert np.all(np.abs(s.floquet_multipliers) < 1)
