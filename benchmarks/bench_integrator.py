@@ -148,6 +148,22 @@ def planetary(periods: int, rtol: float, omega: float) -> None:
     print(f"  RHS evals  ours {ours.rhs_evaluations:8d}     scipy {s_nfev:8d}")
     print(f"  error vs rtol-1e-13 run over 5 periods (rel. to max |y|): ours {np.abs(mine - exact).max() / scale:.2e}"
           f"   scipy {np.abs(sp - exact).max() / scale:.2e}")
+    # Equal accuracy: tighten SciPy's rtol until its 5-period error matches ours.
+    err_ours = np.abs(mine - exact).max() / scale
+    t0 = time.perf_counter()
+    for _ in range(10):
+        integrate.trajectory(m, omega, y0, times, o)
+    t_short = (time.perf_counter() - t0) / 10
+    for r in (rtol * 1e-1, rtol * 1e-2, rtol * 1e-3, rtol * 1e-4):
+        t0 = time.perf_counter()
+        sp = solve_ivp(NumpyRhs(m.system, omega), (0, times[-1]), y0, method="DOP853",
+                       rtol=r, atol=r * 1e-3, t_eval=times).y
+        t_sp = time.perf_counter() - t0
+        err_sp = np.abs(sp - exact).max() / scale
+        if err_sp <= err_ours or r == rtol * 1e-4:
+            break
+    print(f"  equal accuracy over the 5 periods: scipy needs rtol {r:g} (error {err_sp:.2e} vs ours {err_ours:.2e}); "
+          f"time ours {t_short * 1e3:.2f} ms, scipy {t_sp * 1e3:.0f} ms, ratio {t_sp / t_short:.0f}x")
     print(f"  fundamental amplitudes, max relative difference ours vs scipy: "
           f"{np.max(np.abs(a_ours - np.abs(spec)) / np.maximum(a_ours.max(), 1e-300)):.2e}"
           + ("" if ours.periodic else "  (non-periodic motion: trajectories separate over the budget)"))

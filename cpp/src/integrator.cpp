@@ -209,26 +209,27 @@ double bracket_root(const std::function<double(double)>& f, double a,
 }
 
 // Root of switching function k on the current step's interpolant, returned
-// on the far side of the crossing (so the new mode is valid there).  The
-// step is scanned at a few interior points first: a step may start exactly
-// on the boundary (g = 0 right after a switch) and still leave the region
-// only later, and a short excursion may hide between the end points.
+// on the far side of the crossing (so the new mode is valid there).  A step
+// that starts on the boundary (g = 0 right after a switch, or within
+// round-off of it) may still leave the region only later: it is scanned at
+// interior points for the first stretch inside the region first.
 double RkIntegrator::locate_switch(int k, double t_new) {
   const auto g = [&](double t) {
     interpolate(t, y_tmp_);
     problem_.switch_values(t, y_tmp_, g_tmp_);
     return g_tmp_[k];
   };
+  const double xtol = 4.0 * kEps * std::max(1.0, std::abs(t_new));
+  if (g_old_[k] > 0.0) return bracket_root(g, t_old_, g_old_[k], t_new, g_new_[k], xtol);
   constexpr int kScan = 8;
   double a = t_old_, fa = g_old_[k];
-  bool inside = fa > 0.0;
+  bool inside = false;
   for (int i = 1; i <= kScan; ++i) {
     const double t = i == kScan ? t_new : t_old_ + (t_new - t_old_) * i / kScan;
     const double ft = i == kScan ? g_new_[k] : g(t);
     if (ft > 0.0) {
       inside = true;
     } else if (inside) {
-      const double xtol = 4.0 * kEps * std::max(1.0, std::abs(t_new));
       return bracket_root(g, a, fa, t, ft, xtol);
     }
     a = t;
