@@ -6,7 +6,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 PIP := $(PY) -m pip
 BUILD := build/py
-SOURCES := $(shell find cpp pgreport -type f \( -name '*.cpp' -o -name '*.hpp' -o -name '*.py' -o -name '*.pyi' -o -name '*.toml' \)) CMakeLists.txt pyproject.toml
+SOURCES := $(shell find cpp pgreport -type f \( -name '*.cpp' -o -name '*.hpp' -o -name '*.inc' -o -name '*.py' -o -name '*.pyi' -o -name '*.toml' \)) CMakeLists.txt pyproject.toml
 
 .PHONY: setup report test test-cpp test-asan test-py bench model clean
 
