@@ -370,11 +370,15 @@ class Sweep:
 
 def _detect_jumps(omega: np.ndarray, amplitude: Mapping[str, np.ndarray], threshold: float) -> list[Jump]:
     jumps = []
+    finite = [np.max(np.abs(a)) for a in amplitude.values() if len(a) and np.all(np.isfinite(a))]
+    overall = max(finite, default=0.0)
     for name, a in amplitude.items():
         if len(a) < 2 or not np.all(np.isfinite(a)):
             continue
         d = np.abs(np.diff(a))
         scale = np.max(np.abs(a))
+        if scale <= 1e-6 * overall:  # zero by symmetry (xi_s, eta_s in phase): round-off only
+            continue
         for i, di in enumerate(d):
             neighbours = [d[k] for k in (i - 1, i + 1) if 0 <= k < len(d)]
             if di > threshold * scale and all(di > 3.0 * x for x in neighbours):
