@@ -6,7 +6,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 PIP := $(PY) -m pip
 BUILD := build/py
-SOURCES := $(shell find cpp pgreport templates -type f \( -name '*.cpp' -o -name '*.hpp' -o -name '*.py' -o -name '*.pyi' -o -name '*.toml' -o -name '*.yaml' -o -name '*.j2' \)) CMakeLists.txt pyproject.toml
+SOURCES := $(shell find cpp pgreport templates -type f \( -name '*.cpp' -o -name '*.hpp' -o -name '*.inc' -o -name '*.py' -o -name '*.pyi' -o -name '*.toml' -o -name '*.yaml' -o -name '*.j2' \)) CMakeLists.txt pyproject.toml
 
 .PHONY: setup report test test-cpp test-asan test-py bench model stubs clean
 
@@ -48,7 +48,7 @@ test-py: setup
 	$(VENV)/bin/pytest
 
 bench: setup
-	@echo "no benchmarks yet"
+	$(PY) benchmarks/bench_integrator.py
 
 # Regenerate the type stubs of the compiled module after changing bindings.
 stubs: setup

@@ -30,6 +30,7 @@ __all__ = [
     "StaticState",
     "__version__",
     "figures",
+    "integrate",
     "load_study",
     "parameters",
     "run",
