@@ -84,7 +84,13 @@ def _hbm(model: PlanetaryModel, settings: dict[str, Any], progress: Progress | N
     return _branch_data(branch)
 
 
-def _steady_data(results: list[Any], omegas: np.ndarray) -> dict[str, Any]:
+def _integrator_options(settings: dict[str, Any]) -> dict[str, Any]:
+    tol = settings["integrator"]
+    return {"rtol": tol["rtol"], "atol": tol["atol"], "method": {"dopri5": "dp54"}.get(tol["method"], tol["method"]),
+            "max_transient_periods": tol["max_transient_periods"]}
+
+
+def _steady_block(results: list[Any], omegas: np.ndarray) -> dict[str, Any]:
     names = list(results[0].amplitude) if results else []
     meshes = list(results[0].regime) if results else []
     return {
@@ -93,7 +99,9 @@ def _steady_data(results: list[Any], omegas: np.ndarray) -> dict[str, Any]:
         "peak_to_peak": {n: np.array([r.peak_to_peak[n] for r in results]) for n in names},
         "periodic": np.array([bool(r.periodic) for r in results]),
         "period_multiple": np.array([int(r.period_multiple) for r in results]),
+        "status": np.array([r.status for r in results], dtype=object),
         "regime": {m: np.array([r.regime[m] for r in results], dtype=object) for m in meshes},
+        "contact_fraction": {m: np.array([r.contact_fraction[m] for r in results]) for m in meshes},
     }
 
 
@@ -101,30 +109,31 @@ def _integrator(model: PlanetaryModel, settings: dict[str, Any], validation: dic
                 progress: Progress | None) -> dict[str, Any]:
     from . import integrate
 
-    tol = settings["integrator"]
+    options = _integrator_options(settings)
     out: dict[str, Any] = {}
     omegas = np.asarray(validation.get("omegas") or [], dtype=float)
     if omegas.size:
         points = []
         for k, w in enumerate(omegas):
-            points.append(integrate.steady_state(model, float(w), rtol=tol["rtol"], atol=tol["atol"]))
+            points.append(integrate.steady_state(model, float(w), **options))
             if progress:
                 progress("integrator", k + 1)
-        out["points"] = _steady_data(points, omegas)
+        out["points"] = _steady_block(points, omegas)
     sweep_spec = validation.get("sweep")
     if sweep_spec:
         lo, hi = sweep_spec.get("omega_range") or settings["hbm"]["omega_range"]
         grid = np.linspace(lo, hi, sweep_spec["points"])
+        done = 0
         for direction in ("up", "down"):
-            sweep = integrate.sweep(model, grid if direction == "up" else grid[::-1], direction=direction,
-                                    rtol=tol["rtol"], atol=tol["atol"])
-            out[f"sweep_{direction}"] = {
-                "omega": np.asarray(sweep.omega),
-                "amplitude": _per_name(sweep.amplitude),
-                "peak_to_peak": _per_name(sweep.peak_to_peak),
-                "periodic": np.asarray(sweep.periodic, dtype=bool),
-                "period_multiple": np.asarray(sweep.period_multiple, dtype=int),
-            }
+            def on_point(i: int, n: int, point: Any, start: int = done) -> None:
+                if progress:
+                    progress("integrator", start + i + 1)
+            sweep = integrate.sweep(model, grid, direction=direction, progress=on_point, **options)
+            done += len(sweep.omega)
+            block = _steady_block(sweep.points, np.asarray(sweep.omega))
+            block["poincare_omega"] = np.asarray(sweep.poincare_omega)
+            block["poincare"] = _per_name(sweep.poincare)
+            out[f"sweep_{direction}"] = block
     return out
 
 

@@ -106,13 +106,11 @@ def bifurcation_figure(cases: list[CaseRecord], name: str) -> tuple[str, list[di
             sweep = case.data.get("integrator", {}).get(direction)
             if not sweep or name not in sweep.get("poincare", {}):
                 continue
-            points = np.asarray(sweep["poincare"][name])
-            omega = np.asarray(sweep["omega"])
-            for w, row in zip(omega, points):
-                row = row[np.isfinite(row)]
-                ax.plot(np.full(row.size, w), row, ".", ms=1.5, color=color)
-                rows += [{"case": case.label, "direction": direction[6:], "omega": float(w), name: float(v)}
-                         for v in row]
+            omega = np.asarray(sweep["poincare_omega"])
+            values = np.asarray(sweep["poincare"][name])
+            ax.plot(omega, values, ".", ms=1.5, color=color)
+            rows += [{"case": case.label, "direction": direction[6:], "omega": float(w), name: float(v)}
+                     for w, v in zip(omega, values)]
             drawn = True
     if not drawn:
         plt.close(fig)

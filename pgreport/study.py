@@ -69,6 +69,8 @@ class IntegratorSettings(_Strict):
     rtol: Annotated[Number, Field(gt=0, lt=1e-2)] = 1e-8
     atol: Annotated[Number, Field(gt=0, lt=1e-2)] = 1e-10
     method: Literal["dop853", "dopri5"] = "dop853"
+    #: Excitation periods integrated at most before a point is called "not periodic".
+    max_transient_periods: Annotated[int, Field(ge=10, le=100000)] = 1000
 
 
 class LinearSettings(_Strict):
