@@ -64,6 +64,14 @@ def _write_csv(path: Path, rows: list[dict[str, Any]]) -> None:
     _atomic_write(path, buffer.getvalue().encode())
 
 
+RESPONSE_CAPTION = ("HBM stable solid, unstable dashed; linear (no backlash) dotted; integrator points as "
+                    "markers (○ points, △ sweep up, ▽ sweep down); jumps as arrows; impact regimes per case below.")
+
+
+def _short(value: Any) -> str:
+    return f"{value:.6g}" if isinstance(value, float) else str(value)
+
+
 def _data_uri(svg: str) -> str:
     return "data:image/svg+xml;base64," + base64.b64encode(svg.encode()).decode()
 
@@ -90,13 +98,15 @@ def _study_section(results: StudyResults, study: dict[str, Any], out: Path) -> d
         svg, rows = frequency_response(cases, output, f"{name}: {output}")
         csv_name = f"data/{name}_{output}_response.csv"
         _write_csv(out / csv_name, rows)
-        figures.append({"title": f"Frequency response of {output}", "uri": _data_uri(svg), "csv": csv_name})
+        figures.append({"title": f"Frequency response of {output}", "uri": _data_uri(svg), "csv": csv_name,
+                        "caption": RESPONSE_CAPTION})
     if study.get("grid"):
         x_path, y_path = list(study["grid"])
         svg, rows = response_map(cases, outputs[0], x_path, y_path)
         csv_name = f"data/{name}_{outputs[0]}_map.csv"
         _write_csv(out / csv_name, rows)
-        figures.append({"title": f"Peak {outputs[0]} over Ω × {y_path}", "uri": _data_uri(svg), "csv": csv_name})
+        figures.append({"title": f"Peak {outputs[0]} over Ω × {y_path}", "uri": _data_uri(svg), "csv": csv_name,
+                        "caption": "Largest amplitude at each Ω (upper branch where dual-valued)."})
     figures += _extra_figures(cases, name, outputs, study, out)
     jumps = jump_table(cases, outputs)
     _write_csv(out / f"data/{name}_jumps.csv", jumps)
@@ -111,7 +121,7 @@ def _study_section(results: StudyResults, study: dict[str, Any], out: Path) -> d
         "jumps_csv": f"data/{name}_jumps.csv", "validation": validation,
         "validation_csv": f"data/{name}_validation.csv" if validation else None,
         "cases": [{"label": c.label, "status": c.status, "wall": c.attrs.get("wall_time_s"),
-                   "differences": ", ".join(f"{k}={v}" for k, v in c.differences.items()) or "–"}
+                   "differences": ", ".join(f"{k}={_short(v)}" for k, v in c.differences.items()) or "–"}
                   for c in results.study(name)],
     }
 
@@ -129,7 +139,10 @@ def _extra_figures(cases: list, name: str, outputs: list[str], study: dict[str, 
         csv_name = f"data/{name}_regime_map.csv"
         _write_csv(out / csv_name, rows)
         extra.append({"title": "Regime map: worst impact regime and kind of motion over the grid",
-                      "uri": _data_uri(svg), "csv": csv_name})
+                      "uri": _data_uri(svg), "csv": csv_name,
+                      "caption": "Left: the worst impact regime met over the Ω range (integrator sweeps up and "
+                                 "down, and stable HBM points). Right: the kind of steady motion the integrator "
+                                 "finds somewhere in the range (T-periodic everywhere, subharmonic, or not periodic)."})
     elif has_sweeps:
         made = bifurcation_figure(cases, outputs[0])
         if made is not None:
@@ -137,7 +150,10 @@ def _extra_figures(cases: list, name: str, outputs: list[str], study: dict[str, 
             csv_name = f"data/{name}_{outputs[0]}_poincare.csv"
             _write_csv(out / csv_name, rows)
             extra.append({"title": f"Bifurcation diagram of {outputs[0]} from the integrator sweeps",
-                          "uri": _data_uri(svg), "csv": csv_name})
+                          "uri": _data_uri(svg), "csv": csv_name,
+                          "caption": "One dot per excitation period of the sampled steady motion: a single dot "
+                                     "is T-periodic motion, k dots a period-k subharmonic, a cloud quasi-periodic "
+                                     "or chaotic motion, which no harmonic balance can represent."})
     return extra
 
 
