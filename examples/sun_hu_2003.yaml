@@ -30,7 +30,7 @@ studies:
     outputs: [X_sd1]
     variants:
       - {label: "paper's method (H=1, describing functions)", solver: {hbm: {harmonics: 1, method: describing_function}}}
-      - {label: "HBM H=1 (AFT)", solver: {hbm: {harmonics: 1}}}
+      - {label: "HBM H=1 (exact forces)", solver: {hbm: {harmonics: 1}}}
       - label: "HBM H=9"
         solver: {hbm: {harmonics: 9}}
         validate: {sweep: {points: 40, omega_range: [0.8, 2.0]}}

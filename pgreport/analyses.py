@@ -45,42 +45,69 @@ def _per_name(mapping: Any) -> dict[str, np.ndarray]:
     return {str(k): np.asarray(v) for k, v in dict(mapping).items()}
 
 
+def _after_jump(branch: Any, fold: Any, names: list[str]) -> dict[str, float]:
+    """Every output's amplitude where the motion lands after a jump: on the
+    stable segment of the branch at the fold's Omega whose fold-output
+    amplitude is the one the fold reports (NaN where there is none)."""
+    omega, stable = np.asarray(branch.omega), np.asarray(branch.stable, dtype=bool)
+    ref = np.asarray(branch.amplitude[fold.output])
+    best, best_gap = None, np.inf
+    for k in range(omega.size - 1):
+        lo, hi = sorted((omega[k], omega[k + 1]))
+        if not (lo <= fold.omega <= hi) or omega[k] == omega[k + 1] or not (stable[k] and stable[k + 1]):
+            continue
+        t = (fold.omega - omega[k]) / (omega[k + 1] - omega[k])
+        gap = abs(ref[k] + t * (ref[k + 1] - ref[k]) - fold.amplitude_after)
+        if gap < best_gap:
+            best, best_gap = (k, t), gap
+    if best is None or not np.isfinite(fold.amplitude_after):
+        return {n: float("nan") for n in names}
+    k, t = best
+    return {n: float(branch.amplitude[n][k] + t * (branch.amplitude[n][k + 1] - branch.amplitude[n][k]))
+            for n in names}
+
+
 def _branch_data(branch: Any) -> dict[str, Any]:
-    folds = list(getattr(branch, "folds", []))
-    data: dict[str, Any] = {
+    names = list(branch.amplitude)
+    folds = list(branch.folds)
+    after = [_after_jump(branch, f, names) for f in folds]
+    return {
         "omega": np.asarray(branch.omega),
         "stable": np.asarray(branch.stable, dtype=bool),
+        "instability": np.asarray(branch.instability, dtype=object),
         "amplitude": _per_name(branch.amplitude),
         "peak_to_peak": _per_name(branch.peak_to_peak),
         "mean": _per_name(branch.mean),
         "regime": {k: np.asarray(v, dtype=object) for k, v in dict(branch.regime).items()},
+        "iterations": np.asarray(branch.iterations),
+        "residual_norm": np.asarray(branch.residual_norm),
         "folds": {
             "omega": np.array([f.omega for f in folds], dtype=float),
             "kind": np.array([f.kind for f in folds], dtype=object),
-            "index": np.array([getattr(f, "index", -1) for f in folds], dtype=int),
+            "sweep": np.array([f.sweep for f in folds], dtype=object),
+            "located": np.array([f.located for f in folds], dtype=bool),
+            "amplitude_before": {n: np.array([f.amplitudes[n] for f in folds], dtype=float) for n in names},
+            "amplitude_after": {n: np.array([a[n] for a in after], dtype=float) for n in names},
         },
+        "stop_reason": str(branch.stop_reason),
+        "message": str(branch.message),
+        "harmonics": int(branch.harmonics),
+        "samples": int(branch.samples),
+        "counters": {k: int(v) for k, v in dict(branch.counters).items()},
+        "timings": {k: float(v) for k, v in dict(branch.timings).items()},
     }
-    for attr in ("amplitude_before", "amplitude_after"):
-        per_output: dict[str, list[float]] = {}
-        for f in folds:
-            for name, value in dict(getattr(f, attr)).items():
-                per_output.setdefault(str(name), []).append(float(value))
-        data["folds"][attr] = {k: np.asarray(v) for k, v in per_output.items()}
-    for counter in ("points", "iterations", "wall_time_s", "stop_reason"):
-        if hasattr(branch, counter):
-            value = getattr(branch, counter)
-            data[counter] = value if isinstance(value, str) else float(value)
-    return data
 
 
 def _hbm(model: PlanetaryModel, settings: dict[str, Any], progress: Progress | None) -> dict[str, Any]:
     from . import hbm
 
     s = settings["hbm"]
-    options = {k: s[k] for k in ("samples", "initial_step", "max_step", "max_points", "method") if s.get(k) is not None}
-    callback = (lambda n: progress("hbm", n)) if progress else None
+    continuation = hbm.ContinuationSettings(initial_step=s["initial_step"], max_step=s["max_step"],
+                                            max_points=s["max_points"])
+    callback = (lambda points, lam, step: progress("hbm", points)) if progress else None
     branch = hbm.continuation(model, omega_range=tuple(s["omega_range"]), harmonics=s["harmonics"],
-                              progress=callback, **options)
+                              samples=s.get("samples") or 0, force_model=s["method"],
+                              settings=continuation, progress=callback)
     return _branch_data(branch)
 
 

@@ -47,7 +47,9 @@ class HBMSettings(_Strict):
     initial_step: Annotated[Number, Field(gt=0, le=1)] = 0.01
     max_step: Annotated[Number, Field(gt=0, le=1)] = 0.05
     max_points: Annotated[int, Field(ge=10, le=100000)] = 3000
-    method: Literal["aft", "describing_function"] = "aft"
+    #: Nonlinear forces: "exact" (piecewise-linear force integrated exactly),
+    #: "aft" (uniform time samples), "describing_function" (the paper's method, H = 1).
+    method: Literal["exact", "aft", "describing_function"] = "exact"
     enabled: bool = True
 
     @model_validator(mode="after")
