@@ -25,9 +25,15 @@ if(PG_SANITIZE)
 endif()
 
 add_library(pg_core STATIC
+  cpp/src/aft.cpp
   cpp/src/ceres_check.cpp
+  cpp/src/continuation.cpp
+  cpp/src/corrector.cpp
   cpp/src/fourier_series.cpp
   cpp/src/gear_pair.cpp
+  cpp/src/hbm.cpp
+  cpp/src/hbm_branch.cpp
+  cpp/src/hill.cpp
   cpp/src/linear_analysis.cpp
   cpp/src/planetary.cpp
   cpp/src/system.cpp
@@ -45,6 +51,7 @@ if(PG_BUILD_PYTHON)
     cpp/bindings/bind_system.cpp
     cpp/bindings/bind_models.cpp
     cpp/bindings/bind_linear.cpp
+    cpp/bindings/bind_hbm.cpp
   )
   target_link_libraries(_core PRIVATE pg_core)
   target_compile_definitions(_core PRIVATE PG_VERSION="${PROJECT_VERSION}")
@@ -58,6 +65,7 @@ if(PG_BUILD_TESTS)
     cpp/tests/test_fourier_series.cpp
     cpp/tests/test_system.cpp
     cpp/tests/test_planetary.cpp
+    cpp/tests/test_hbm.cpp
   )
   target_link_libraries(pg_tests PRIVATE pg_core GTest::gtest_main)
   include(GoogleTest)

@@ -13,4 +13,5 @@ PYBIND11_MODULE(_core, m) {
   pg::bindings::register_system(m);
   pg::bindings::register_models(m);
   pg::bindings::register_linear(m);
+  pg::bindings::register_hbm(m);
 }

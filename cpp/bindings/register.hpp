@@ -8,5 +8,6 @@ namespace pg::bindings {
 void register_system(pybind11::module_& m);
 void register_models(pybind11::module_& m);
 void register_linear(pybind11::module_& m);
+void register_hbm(pybind11::module_& m);
 
 }  // namespace pg::bindings

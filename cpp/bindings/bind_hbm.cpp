@@ -1,0 +1,182 @@
+// Bindings of the harmonic balance, the continuation and Hill stability:
+// type conversion only.
+#include <pybind11/complex.h>
+#include <pybind11/eigen.h>
+#include <pybind11/functional.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "pg/hbm_branch.hpp"
+#include "register.hpp"
+
+namespace py = pybind11;
+
+namespace pg::bindings {
+namespace {
+
+std::vector<std::string> regime_names(const std::vector<ImpactRegime>& r) {
+  std::vector<std::string> out;
+  for (ImpactRegime x : r) out.emplace_back(regime_name(x));
+  return out;
+}
+
+}  // namespace
+
+void register_hbm(py::module_& m) {
+  py::enum_<HbmParameter>(m, "HbmParameter")
+      .value("frequency", HbmParameter::kFrequency)
+      .value("excitation_scale", HbmParameter::kExcitationScale);
+  py::enum_<DenseSolver>(m, "DenseSolver")
+      .value("qr", DenseSolver::kQr)
+      .value("normal_cholesky", DenseSolver::kNormalCholesky);
+
+  py::class_<HbmOptions>(m, "HbmOptions")
+      .def(py::init<>())
+      .def_readwrite("harmonics", &HbmOptions::harmonics)
+      .def_readwrite("samples", &HbmOptions::samples)
+      .def_readwrite("subharmonic", &HbmOptions::subharmonic)
+      .def_readwrite("omega", &HbmOptions::omega)
+      .def_readwrite("excitation_scale", &HbmOptions::excitation_scale)
+      .def_readwrite("output_samples", &HbmOptions::output_samples)
+      .def_readwrite("parameter", &HbmOptions::parameter)
+      .def("validate", [](const HbmOptions& o) {
+        std::string e;
+        return o.IsValid(&e) ? std::string() : e;
+      });
+
+  py::class_<CorrectorOptions>(m, "CorrectorOptions")
+      .def(py::init<>())
+      .def_readwrite("max_iterations", &CorrectorOptions::max_iterations)
+      .def_readwrite("residual_tolerance", &CorrectorOptions::residual_tolerance)
+      .def_readwrite("dense_solver", &CorrectorOptions::dense_solver);
+
+  py::class_<ContinuationOptions>(m, "ContinuationOptions")
+      .def(py::init<>())
+      .def_readwrite("lambda_start", &ContinuationOptions::lambda_start)
+      .def_readwrite("lambda_end", &ContinuationOptions::lambda_end)
+      .def_readwrite("initial_step", &ContinuationOptions::initial_step)
+      .def_readwrite("min_step", &ContinuationOptions::min_step)
+      .def_readwrite("max_step", &ContinuationOptions::max_step)
+      .def_readwrite("grow", &ContinuationOptions::grow)
+      .def_readwrite("shrink", &ContinuationOptions::shrink)
+      .def_readwrite("fast_iterations", &ContinuationOptions::fast_iterations)
+      .def_readwrite("slow_iterations", &ContinuationOptions::slow_iterations)
+      .def_readwrite("max_points", &ContinuationOptions::max_points)
+      .def_readwrite("max_turn_angle", &ContinuationOptions::max_turn_angle)
+      .def_readwrite("unknown_scale", &ContinuationOptions::unknown_scale)
+      .def_readwrite("parameter_scale", &ContinuationOptions::parameter_scale)
+      .def_readwrite("locate_folds", &ContinuationOptions::locate_folds)
+      .def_readwrite("fold_tolerance", &ContinuationOptions::fold_tolerance)
+      .def_readwrite("fold_max_iterations", &ContinuationOptions::fold_max_iterations)
+      .def_readwrite("finish_at_end", &ContinuationOptions::finish_at_end)
+      .def_readwrite("corrector", &ContinuationOptions::corrector)
+      .def("validate", [](const ContinuationOptions& o) {
+        std::string e;
+        return o.IsValid(&e) ? std::string() : e;
+      });
+
+  py::class_<HbmSolution>(m, "HbmSolution")
+      .def_readonly("z", &HbmSolution::z)
+      .def_readonly("converged", &HbmSolution::converged)
+      .def_readonly("iterations", &HbmSolution::iterations)
+      .def_readonly("residual_norm", &HbmSolution::residual_norm)
+      .def_readonly("message", &HbmSolution::message)
+      .def_readonly("stability_computed", &HbmSolution::stability_computed)
+      .def_property_readonly("omega", [](const HbmSolution& s) { return s.outputs.omega; })
+      .def_property_readonly("excitation_scale",
+                             [](const HbmSolution& s) { return s.outputs.excitation_scale; })
+      .def_property_readonly("output_coefficients",
+                             [](const HbmSolution& s) { return s.outputs.output_coefficients; })
+      .def_property_readonly("amplitude", [](const HbmSolution& s) { return s.outputs.amplitude; })
+      .def_property_readonly("mean", [](const HbmSolution& s) { return s.outputs.mean; })
+      .def_property_readonly("peak_to_peak",
+                             [](const HbmSolution& s) { return s.outputs.peak_to_peak; })
+      .def_property_readonly("min_deflection",
+                             [](const HbmSolution& s) { return s.outputs.min_deflection; })
+      .def_property_readonly("max_deflection",
+                             [](const HbmSolution& s) { return s.outputs.max_deflection; })
+      .def_property_readonly("regime",
+                             [](const HbmSolution& s) { return regime_names(s.outputs.regime); })
+      .def_property_readonly("stable", [](const HbmSolution& s) { return s.stability.stable; })
+      .def_property_readonly("instability",
+                             [](const HbmSolution& s) { return std::string(instability_name(s.stability.kind)); })
+      .def_property_readonly("floquet_exponents",
+                             [](const HbmSolution& s) { return s.stability.exponents; })
+      .def_property_readonly("floquet_multipliers",
+                             [](const HbmSolution& s) { return s.stability.multipliers; });
+
+  py::class_<HbmBranch>(m, "HbmBranch")
+      .def_readonly("points", &HbmBranch::points)
+      .def_readonly("folds", &HbmBranch::folds)
+      .def_readonly("fold_after", &HbmBranch::fold_after)
+      .def_readonly("fold_sign", &HbmBranch::fold_sign)
+      .def_readonly("samples", &HbmBranch::samples)
+      .def_readonly("seconds", &HbmBranch::seconds)
+      .def_readonly("stability_seconds", &HbmBranch::stability_seconds)
+      .def_readonly("output_seconds", &HbmBranch::output_seconds)
+      .def_property_readonly("stop_reason",
+                             [](const HbmBranch& b) { return std::string(stop_reason_name(b.continuation.stop)); })
+      .def_property_readonly("message", [](const HbmBranch& b) { return b.continuation.message; })
+      .def_property_readonly("counters", [](const HbmBranch& b) {
+        const ContinuationResult& c = b.continuation;
+        py::dict d;
+        d["points"] = c.points.size();
+        d["rejected_steps"] = c.rejected_steps;
+        d["corrector_solves"] = c.corrector_solves;
+        d["corrector_iterations"] = c.corrector_iterations;
+        d["residual_evaluations"] = c.residual_evaluations;
+        d["jacobian_evaluations"] = c.jacobian_evaluations;
+        return d;
+      })
+      .def_property_readonly("continuation_seconds", [](const HbmBranch& b) { return b.continuation.seconds; })
+      .def_property_readonly("corrector_seconds", [](const HbmBranch& b) { return b.continuation.corrector_seconds; });
+
+  m.def(
+      "hbm_solve",
+      [](const System& s, const HbmOptions& o, const CorrectorOptions& c, const Eigen::VectorXd& guess,
+         bool stability, double tol) {
+        py::gil_scoped_release release;
+        return hbm_solve(s, o, c, guess, stability, tol);
+      },
+      py::arg("system"), py::arg("options"), py::arg("corrector"), py::arg("guess"),
+      py::arg("stability") = true, py::arg("stability_tolerance") = 1e-6);
+
+  m.def(
+      "hbm_continuation",
+      [](const System& s, const HbmOptions& o, const ContinuationOptions& c, bool stability, double tol,
+         std::function<bool(int, double, double)> progress) {
+        ProgressCallback cb;
+        if (progress) {
+          cb = [progress](const ContinuationProgress& p) {
+            py::gil_scoped_acquire acquire;
+            return progress(p.points, p.lambda, p.step);
+          };
+        }
+        py::gil_scoped_release release;
+        return hbm_continuation(s, o, c, stability, tol, cb);
+      },
+      py::arg("system"), py::arg("options"), py::arg("continuation"), py::arg("stability") = true,
+      py::arg("stability_tolerance") = 1e-6, py::arg("progress") = nullptr);
+
+  // Residual and Jacobian at z (tests, benchmarks).
+  m.def(
+      "hbm_residual",
+      [](const System& s, const HbmOptions& o, const Eigen::VectorXd& z) {
+        HarmonicBalance hb(s, o);
+        const int nx = hb.num_unknowns();
+        if (z.size() != nx + 1) throw std::invalid_argument("hbm_residual: z must have n (2H+1) + 1 entries");
+        Eigen::VectorXd r(nx);
+        RowMatrix jac(nx, nx + 1);
+        hb.Evaluate(z.data(), r.data(), jac.data());
+        return py::make_tuple(r, Eigen::MatrixXd(jac));
+      },
+      py::arg("system"), py::arg("options"), py::arg("z"));
+  m.def(
+      "hbm_initial_guess",
+      [](const System& s, const HbmOptions& o, double lambda) {
+        return HarmonicBalance(s, o).initial_guess(lambda);
+      },
+      py::arg("system"), py::arg("options"), py::arg("lambda_"));
+}
+
+}  // namespace pg::bindings

@@ -1,0 +1,33 @@
+// The one residual contract shared by the harmonic balance and the
+// continuation's augmented system (STYLE.md point 2, after Ceres'
+// CostFunction::Evaluate):
+//
+//   R(z) with z = [x; lambda],  x in R^n, lambda a scalar parameter.
+//
+// Sizes are fixed at construction.  The continuation knows nothing else
+// about the problem: no mechanics, no harmonics.
+#pragma once
+
+#include <Eigen/Core>
+
+namespace pg {
+
+using RowMatrix =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+class ParametricResidual {
+ public:
+  virtual ~ParametricResidual() = default;
+
+  // n, the number of unknowns besides the parameter (and of residuals).
+  virtual int num_unknowns() const = 0;
+
+  // z has n + 1 entries (the parameter last).  Writes n residuals to r and,
+  // if jacobian is not null, dR/dz as an n x (n + 1) row-major matrix (the
+  // layout Ceres uses).  Returns false if R cannot be evaluated at z.
+  // Not const: implementations keep preallocated scratch memory, so one
+  // object must not be evaluated from two threads at once.
+  virtual bool Evaluate(const double* z, double* r, double* jacobian) = 0;
+};
+
+}  // namespace pg

@@ -1,0 +1,340 @@
+#include "pg/hbm.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <stdexcept>
+
+#include <Eigen/Dense>
+
+#include "pg/linear_analysis.hpp"
+
+namespace pg {
+namespace {
+
+using Strided = Eigen::Map<RowMatrix, 0, Eigen::OuterStride<>>;
+
+// Maps the excitation harmonic h of a series onto response harmonic h nu
+// (theta = nu phi); harmonics beyond H are dropped (Galerkin truncation).
+void put_series(const FourierSeries& s, int nu, int H, double scale,
+                Eigen::Ref<Eigen::VectorXd> coeffs) {
+  coeffs.setZero();
+  coeffs[0] = scale * s.mean;
+  for (int h = 1; h <= s.harmonics() && h * nu <= H; ++h) {
+    coeffs[AftBasis::cos_index(h * nu)] = scale * s.cos_coeffs[h - 1];
+    coeffs[AftBasis::sin_index(h * nu)] = scale * s.sin_coeffs[h - 1];
+  }
+}
+
+// Coefficients of ds/dtheta at response harmonics h nu:
+// d/dtheta (a cos h theta + b sin h theta) = h b cos - h a sin.
+void put_derivative(const FourierSeries& s, int nu, int H,
+                    Eigen::Ref<Eigen::VectorXd> coeffs) {
+  coeffs.setZero();
+  for (int h = 1; h <= s.harmonics() && h * nu <= H; ++h) {
+    coeffs[AftBasis::cos_index(h * nu)] = h * s.sin_coeffs[h - 1];
+    coeffs[AftBasis::sin_index(h * nu)] = -h * s.cos_coeffs[h - 1];
+  }
+}
+
+int resolved_samples(const System& system, const HbmOptions& o) {
+  if (o.samples > 0) return o.samples;
+  return default_samples(o.harmonics, o.subharmonic * system.max_harmonic());
+}
+
+const HbmOptions& validated(const HbmOptions& o) {
+  std::string err;
+  if (!o.IsValid(&err)) throw std::invalid_argument("HbmOptions: " + err);
+  return o;
+}
+
+}  // namespace
+
+bool HbmOptions::IsValid(std::string* error) const {
+  const auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (harmonics < 1) return fail("harmonics must be >= 1");
+  if (samples != 0 && samples < 2 * harmonics + 1)
+    return fail("samples must be 0 (default) or >= 2 * harmonics + 1");
+  if (subharmonic < 1) return fail("subharmonic must be >= 1");
+  if (subharmonic > harmonics) return fail("subharmonic must be <= harmonics");
+  if (!std::isfinite(omega) || omega <= 0.0) return fail("omega must be finite and > 0");
+  if (!std::isfinite(excitation_scale)) return fail("excitation_scale must be finite");
+  if (output_samples < 8) return fail("output_samples must be >= 8");
+  return true;
+}
+
+const char* regime_name(ImpactRegime r) {
+  switch (r) {
+    case ImpactRegime::kNone: return "none";
+    case ImpactRegime::kSingle: return "single";
+    case ImpactRegime::kDouble: return "double";
+  }
+  return "none";
+}
+
+HarmonicBalance::HarmonicBalance(const System& system, const HbmOptions& options)
+    : system_(system),
+      options_(validated(options)),
+      basis_(options.harmonics, resolved_samples(system, options)),
+      dofs_(system.dofs()),
+      elements_(system.num_elements()),
+      nc_(basis_.coefficients()) {
+  const int n = dofs_, m = elements_, N = basis_.samples(), H = harmonics();
+  const int nu = options_.subharmonic;
+  stiffness_samples_.resize(N, m);
+  excitation_samples_.resize(N, m);
+  for (int j = 0; j < m; ++j) {
+    const Element& e = system.element(j);
+    for (int s = 0; s < N; ++s) {
+      const double theta = nu * basis_.phase(s);
+      stiffness_samples_(s, j) = e.stiffness.value(theta);
+      excitation_samples_(s, j) = e.excitation.value(theta);
+    }
+  }
+  const ForceSeries& f = system.force();
+  force_coeffs_ = Eigen::MatrixXd::Zero(n, nc_);
+  force_coeffs_.col(0) = f.mean;
+  for (int h = 1; h <= f.cos_coeffs.cols() && h * nu <= H; ++h) {
+    force_coeffs_.col(AftBasis::cos_index(h * nu)) = f.cos_coeffs.col(h - 1);
+    force_coeffs_.col(AftBasis::sin_index(h * nu)) = f.sin_coeffs.col(h - 1);
+  }
+  excitation_coeffs_.resize(m, nc_);
+  damping_excitation_ = Eigen::MatrixXd::Zero(n, nc_);
+  outer_.resize(n * n, m);
+  Eigen::VectorXd tmp(nc_);
+  for (int j = 0; j < m; ++j) {
+    const Element& e = system.element(j);
+    put_series(e.excitation, nu, H, 1.0, tmp);
+    excitation_coeffs_.row(j) = tmp.transpose();
+    put_derivative(e.excitation, nu, H, tmp);
+    damping_excitation_ += e.damping * e.direction * tmp.transpose();
+    const Eigen::MatrixXd gg = e.direction * e.direction.transpose();
+    outer_.col(j) = Eigen::Map<const Eigen::VectorXd>(gg.data(), n * n);
+  }
+  modal_.resize(nc_, m);
+  delta_.resize(N, m);
+  force_.resize(N, m);
+  slope_.resize(N, m);
+  fcoef_.resize(nc_, m);
+  sums_.resize(4 * H + 1);
+  mult_.resize(nc_, nc_);
+  mult_all_.resize(m, nc_ * nc_);
+  blocks_.resize(n * n, nc_ * nc_);
+  lin_a_.resize(n, n);
+  dlam_.resize(n, nc_);
+}
+
+double HarmonicBalance::omega_at(double lambda) const {
+  return options_.parameter == HbmParameter::kFrequency ? lambda : options_.omega;
+}
+
+double HarmonicBalance::scale_at(double lambda) const {
+  return options_.parameter == HbmParameter::kExcitationScale ? lambda
+                                                               : options_.excitation_scale;
+}
+
+bool HarmonicBalance::Evaluate(const double* z, double* r, double* jac) {
+  const int n = dofs_, nc = nc_, nx = n * nc;
+  const double lambda = z[nx];
+  const double omega = omega_at(lambda), eps = scale_at(lambda);
+  if (!std::isfinite(lambda) || omega <= 0.0) return false;
+  const Eigen::Map<const Eigen::MatrixXd> Q(z, n, nc);
+  Eigen::Map<Eigen::MatrixXd> R(r, n, nc);
+  const Eigen::MatrixXd& G = system_.directions();
+  const Eigen::VectorXd& b = system_.half_gaps();
+
+  // AFT: coefficients -> samples of delta_j -> k_j f_j(delta_j) -> Galerkin.
+  modal_.noalias() = Q.transpose() * G;
+  delta_.noalias() = basis_.synthesis().transpose() * modal_;
+  delta_ -= eps * excitation_samples_;
+  for (int j = 0; j < elements_; ++j) {
+    for (int s = 0; s < basis_.samples(); ++s) {
+      const double d = delta_(s, j);
+      force_(s, j) = stiffness_samples_(s, j) * dead_zone(d, b[j]);
+      if (jac) slope_(s, j) = stiffness_samples_(s, j) * dead_zone_slope(d, b[j]);
+    }
+  }
+  fcoef_.noalias() = basis_.analysis().transpose() * force_;
+  R.noalias() = G * fcoef_.transpose();
+  R -= force_coeffs_;
+  R -= (eps * omega) * damping_excitation_;
+  if (!jac) {
+    add_linear_part(omega, z, r, nullptr, nullptr);
+    return true;
+  }
+
+  // dR/dx of the element forces: sum_j A_j (x) g_j g_j^T with
+  // A_j = D diag(k_j f_j') E^T (AftBasis::multiplication_matrix).
+  for (int j = 0; j < elements_; ++j) {
+    basis_.multiplication_matrix(slope_.col(j), sums_, mult_);
+    mult_all_.row(j) = Eigen::Map<const Eigen::RowVectorXd>(mult_.data(), nc * nc);
+  }
+  blocks_.noalias() = outer_ * mult_all_;
+  Strided J(jac, nx, nx, Eigen::OuterStride<>(nx + 1));
+  for (int c = 0; c < nc; ++c) {
+    for (int rr = 0; rr < nc; ++rr) {
+      const Eigen::Map<const Eigen::MatrixXd> blk(blocks_.col(rr + c * nc).data(), n, n);
+      J.block(rr * n, c * n, n, n) = blk;
+    }
+  }
+  dlam_.setZero();
+  if (options_.parameter == HbmParameter::kFrequency) {
+    add_linear_part(omega, z, r, jac, &dlam_);
+    dlam_ -= eps * damping_excitation_;
+  } else {
+    add_linear_part(omega, z, r, jac, nullptr);
+    // d/deps of k_j f_j(g^T q - eps e_j) = -k_j f_j' e_j.
+    delta_ = slope_.cwiseProduct(excitation_samples_);
+    fcoef_.noalias() = basis_.analysis().transpose() * delta_;
+    dlam_.noalias() = -G * fcoef_.transpose();
+    dlam_ -= omega * damping_excitation_;
+  }
+  for (int i = 0; i < nx; ++i) jac[i * (nx + 1) + nx] = dlam_.data()[i];
+  return true;
+}
+
+void HarmonicBalance::add_linear_part(double omega, const double* x, double* r,
+                                      double* jac, Eigen::MatrixXd* dr_domega) {
+  const int n = dofs_, nx = n * nc_;
+  const int nu = options_.subharmonic;
+  const Eigen::Map<const Eigen::MatrixXd> Q(x, n, nc_);
+  Eigen::Map<Eigen::MatrixXd> R(r, n, nc_);
+  const Eigen::MatrixXd& K = system_.stiffness();
+  const Eigen::MatrixXd& M = system_.mass();
+  const Eigen::MatrixXd& C = system_.total_damping();
+  R.col(0).noalias() += K * Q.col(0);
+  if (jac) Strided(jac, nx, nx, Eigen::OuterStride<>(nx + 1)).block(0, 0, n, n) += K;
+  for (int k = 1; k <= harmonics(); ++k) {
+    // q = a cos + b sin, w = k Omega / nu:
+    //   cos: (K - w^2 M) a + w C b,  sin: -w C a + (K - w^2 M) b.
+    const int ci = AftBasis::cos_index(k), si = AftBasis::sin_index(k);
+    const double w = k * omega / nu;
+    lin_a_ = K - (w * w) * M;
+    R.col(ci).noalias() += lin_a_ * Q.col(ci);
+    R.col(ci).noalias() += w * C * Q.col(si);
+    R.col(si).noalias() -= w * C * Q.col(ci);
+    R.col(si).noalias() += lin_a_ * Q.col(si);
+    if (jac) {
+      Strided J(jac, nx, nx, Eigen::OuterStride<>(nx + 1));
+      J.block(ci * n, ci * n, n, n) += lin_a_;
+      J.block(si * n, si * n, n, n) += lin_a_;
+      J.block(ci * n, si * n, n, n) += w * C;
+      J.block(si * n, ci * n, n, n) -= w * C;
+    }
+    if (dr_domega) {
+      const double dw = static_cast<double>(k) / nu;
+      dr_domega->col(ci).noalias() += (-2.0 * w * dw) * M * Q.col(ci);
+      dr_domega->col(ci).noalias() += dw * C * Q.col(si);
+      dr_domega->col(si).noalias() -= dw * C * Q.col(ci);
+      dr_domega->col(si).noalias() += (-2.0 * w * dw) * M * Q.col(si);
+    }
+  }
+}
+
+Eigen::VectorXd HarmonicBalance::initial_guess(double lambda) const {
+  const int n = dofs_, H = harmonics(), nu = options_.subharmonic;
+  const double omega = omega_at(lambda), eps = scale_at(lambda);
+  Eigen::MatrixXd Q = Eigen::MatrixXd::Zero(n, nc_);
+  try {
+    Q.col(0) = static_solution(system_).q;
+  } catch (const std::exception&) {
+    Q.col(0) = system_.mean_contact_stiffness().fullPivLu().solve(system_.force().mean);
+  }
+  using cd = std::complex<double>;
+  const ForceSeries& f = system_.force();
+  for (int h = 1; h * nu <= H; ++h) {
+    const cd iw(0.0, h * omega);
+    const Eigen::MatrixXcd A = system_.mean_contact_stiffness().cast<cd>() +
+                               iw * system_.total_damping().cast<cd>() +
+                               (iw * iw) * system_.mass().cast<cd>();
+    Eigen::VectorXcd rhs = Eigen::VectorXcd::Zero(n);
+    if (h <= f.cos_coeffs.cols()) {
+      rhs = f.cos_coeffs.col(h - 1).cast<cd>() - cd(0, 1) * f.sin_coeffs.col(h - 1).cast<cd>();
+    }
+    for (int j = 0; j < elements_; ++j) {
+      const Element& e = system_.element(j);
+      rhs += e.direction.cast<cd>() * ((e.stiffness.mean + iw * e.damping) * eps * e.excitation.phasor(h));
+    }
+    const Eigen::VectorXcd P = A.partialPivLu().solve(rhs);  // q = Re(P e^{i h theta})
+    Q.col(AftBasis::cos_index(h * nu)) = P.real();
+    Q.col(AftBasis::sin_index(h * nu)) = -P.imag();
+  }
+  Eigen::VectorXd z(n * nc_ + 1);
+  z.head(n * nc_) = Eigen::Map<const Eigen::VectorXd>(Q.data(), n * nc_);
+  z[n * nc_] = lambda;
+  return z;
+}
+
+HbmPointOutputs HarmonicBalance::outputs(const Eigen::Ref<const Eigen::VectorXd>& z) const {
+  const int n = dofs_, m = elements_, H = harmonics(), nu = options_.subharmonic;
+  const int nx = n * nc_, Ns = options_.output_samples;
+  const double lambda = z[nx];
+  HbmPointOutputs out;
+  out.omega = omega_at(lambda);
+  out.excitation_scale = scale_at(lambda);
+  const double eps = out.excitation_scale;
+  const Eigen::Map<const Eigen::MatrixXd> Q(z.data(), n, nc_);
+  out.output_coefficients = system_.output_map() * Q - eps * system_.output_excitation() * excitation_coeffs_;
+  const int no = system_.num_outputs();
+  out.amplitude.resize(no);
+  for (int o = 0; o < no; ++o) {
+    out.amplitude[o] = std::hypot(out.output_coefficients(o, AftBasis::cos_index(nu)),
+                                  out.output_coefficients(o, AftBasis::sin_index(nu)));
+  }
+  // Fine time grid: q(phi), e_j(nu phi) with all their harmonics.
+  Eigen::MatrixXd synth(nc_, Ns), esamp(m, Ns);
+  for (int s = 0; s < Ns; ++s) {
+    const double phi = 2.0 * M_PI * s / Ns;
+    synth(0, s) = 1.0;
+    for (int k = 1; k <= H; ++k) {
+      synth(AftBasis::cos_index(k), s) = std::cos(k * phi);
+      synth(AftBasis::sin_index(k), s) = std::sin(k * phi);
+    }
+    for (int j = 0; j < m; ++j) esamp(j, s) = eps * system_.element(j).excitation.value(nu * phi);
+  }
+  const Eigen::MatrixXd q = Q * synth;
+  const Eigen::MatrixXd y = system_.output_map() * q - system_.output_excitation() * esamp;
+  out.mean = y.rowwise().mean();
+  out.peak_to_peak = y.rowwise().maxCoeff() - y.rowwise().minCoeff();
+  const Eigen::MatrixXd d = system_.directions().transpose() * q - esamp;
+  out.min_deflection = d.rowwise().minCoeff();
+  out.max_deflection = d.rowwise().maxCoeff();
+  out.regime.resize(m);
+  for (int j = 0; j < m; ++j) {
+    const double bj = system_.half_gaps()[j];
+    const bool enters = bj > 0.0 && (d.row(j).array().abs() <= bj).any();
+    if (!enters) {
+      out.regime[j] = ImpactRegime::kNone;
+    } else {
+      out.regime[j] = out.min_deflection[j] < -bj ? ImpactRegime::kDouble : ImpactRegime::kSingle;
+    }
+  }
+  return out;
+}
+
+void HarmonicBalance::hill_matrices(double omega, Eigen::MatrixXd* delta1,
+                                    Eigen::MatrixXd* delta2) const {
+  const int n = dofs_, nx = n * nc_, nu = options_.subharmonic;
+  const Eigen::MatrixXd& M = system_.mass();
+  const Eigen::MatrixXd& C = system_.total_damping();
+  delta1->setZero(nx, nx);
+  delta2->setZero(nx, nx);
+  delta1->block(0, 0, n, n) = C;
+  delta2->block(0, 0, n, n) = M;
+  for (int k = 1; k <= harmonics(); ++k) {
+    // 2 M u' + C u with u' = (w b, -w a): cos row [C, 2wM], sin row [-2wM, C].
+    const int ci = AftBasis::cos_index(k) * n, si = AftBasis::sin_index(k) * n;
+    const double w = k * omega / nu;
+    delta1->block(ci, ci, n, n) = C;
+    delta1->block(si, si, n, n) = C;
+    delta1->block(ci, si, n, n) = 2.0 * w * M;
+    delta1->block(si, ci, n, n) = -2.0 * w * M;
+    delta2->block(ci, ci, n, n) = M;
+    delta2->block(si, si, n, n) = M;
+  }
+}
+
+}  // namespace pg

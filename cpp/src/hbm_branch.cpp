@@ -1,0 +1,100 @@
+#include "pg/hbm_branch.hpp"
+
+#include <chrono>
+#include <cmath>
+
+namespace pg {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+}  // namespace
+
+HillStability hbm_stability(HarmonicBalance& hb, const Eigen::VectorXd& z, double tolerance) {
+  const int nx = hb.num_unknowns();
+  RowMatrix jac(nx, nx + 1);
+  Eigen::VectorXd r(nx);
+  hb.Evaluate(z.data(), r.data(), jac.data());
+  const Eigen::MatrixXd d0 = jac.leftCols(nx);
+  Eigen::MatrixXd d1, d2;
+  const double omega = hb.omega_at(z[nx]);
+  hb.hill_matrices(omega, &d1, &d2);
+  const double period = 2.0 * M_PI * hb.options().subharmonic / omega;
+  return hill_stability(d0, d1, d2, hb.system().dofs(), period, tolerance);
+}
+
+HbmSolution hbm_postprocess(HarmonicBalance& hb, const Eigen::VectorXd& z, bool stability,
+                            double tolerance) {
+  HbmSolution s;
+  s.z = z;
+  s.outputs = hb.outputs(z);
+  if (stability) {
+    s.stability = hbm_stability(hb, z, tolerance);
+    s.stability_computed = true;
+  }
+  return s;
+}
+
+HbmSolution hbm_solve(const System& system, HbmOptions options, const CorrectorOptions& corrector,
+                      const Eigen::VectorXd& guess, bool stability, double tolerance) {
+  options.parameter = HbmParameter::kFrequency;
+  HarmonicBalance hb(system, options);
+  Corrector corr(hb, corrector);
+  const int nx = hb.num_unknowns();
+  Eigen::VectorXd z = guess.size() == 0 ? hb.initial_guess(options.omega) : guess;
+  if (z.size() != nx + 1) throw std::invalid_argument("hbm_solve: guess must have n (2H+1) + 1 entries");
+  z[nx] = options.omega;
+  const CorrectorResult c = corr.solve_at_fixed_parameter(z);
+  HbmSolution s = hbm_postprocess(hb, z, stability && c.converged, tolerance);
+  s.converged = c.converged;
+  s.iterations = c.iterations;
+  s.residual_norm = c.residual_norm;
+  s.message = c.message;
+  return s;
+}
+
+HbmBranch hbm_continuation(const System& system, const HbmOptions& options,
+                           const ContinuationOptions& copt, bool stability, double tolerance,
+                           const ProgressCallback& progress) {
+  const auto t0 = Clock::now();
+  HbmBranch branch;
+  HarmonicBalance hb(system, options);
+  branch.samples = hb.basis().samples();
+  branch.continuation = continue_branch(hb, hb.initial_guess(copt.lambda_start), copt, progress);
+  const ContinuationResult& c = branch.continuation;
+  const auto post = [&](const Eigen::VectorXd& z) {
+    const auto ta = Clock::now();
+    HbmSolution s = hbm_postprocess(hb, z, false, tolerance);
+    branch.output_seconds += since(ta);
+    if (stability) {
+      const auto tb = Clock::now();
+      s.stability = hbm_stability(hb, z, tolerance);
+      s.stability_computed = true;
+      branch.stability_seconds += since(tb);
+    }
+    return s;
+  };
+  branch.points.reserve(c.points.size());
+  for (size_t i = 0; i < c.points.size(); ++i) {
+    HbmSolution s = post(c.points[i]);
+    s.converged = true;
+    s.iterations = c.iterations[i];
+    s.residual_norm = c.residual_norms[i];
+    branch.points.push_back(std::move(s));
+  }
+  for (const ContinuationFold& f : c.folds) {
+    HbmSolution s = post(f.z);
+    s.converged = f.converged;
+    s.iterations = f.iterations;
+    branch.folds.push_back(std::move(s));
+    branch.fold_after.push_back(f.after_point);
+    branch.fold_sign.push_back(f.lambda_sign_before);
+  }
+  branch.seconds = since(t0);
+  return branch;
+}
+
+}  // namespace pg

@@ -1,0 +1,161 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <Eigen/Dense>
+
+#include "pg/aft.hpp"
+#include "pg/continuation.hpp"
+#include "pg/corrector.hpp"
+#include "pg/gear_pair.hpp"
+#include "pg/hbm.hpp"
+#include "pg/hbm_branch.hpp"
+#include "pg/linear_analysis.hpp"
+
+namespace pg {
+namespace {
+
+// Two dofs, two elements: a dead zone with stiffness ripple, error and
+// damping, and a linear element with a two-harmonic stiffness.
+System two_dof_system(double gap) {
+  SystemDefinition d;
+  d.mass = (Eigen::Matrix2d() << 2.0, 0.1, 0.1, 1.0).finished();
+  d.damping = (Eigen::Matrix2d() << 0.05, 0.0, 0.0, 0.02).finished();
+  d.stiffness = (Eigen::Matrix2d() << 1.0, -0.3, -0.3, 0.8).finished();
+  Element e;
+  e.name = "mesh";
+  e.direction = Eigen::Vector2d(1.0, -0.5);
+  e.half_gap = gap;
+  e.stiffness = FourierSeries::cosine(1.5, 0.3, 0.2);
+  e.excitation = FourierSeries::cosine(0.0, 0.4, -0.1);
+  e.damping = 0.07;
+  d.elements.push_back(e);
+  Element l;
+  l.name = "shaft";
+  l.direction = Eigen::Vector2d(0.0, 1.0);
+  l.stiffness.mean = 0.6;
+  l.stiffness.cos_coeffs = Eigen::Vector2d(0.1, 0.05);
+  l.stiffness.sin_coeffs = Eigen::Vector2d(0.0, 0.02);
+  l.excitation = FourierSeries::constant(0.0);
+  d.elements.push_back(l);
+  d.force.mean = Eigen::Vector2d(0.2, -0.1);
+  d.force.cos_coeffs = Eigen::MatrixXd::Constant(2, 1, 0.05);
+  d.force.sin_coeffs = Eigen::MatrixXd::Zero(2, 1);
+  d.output_map = Eigen::MatrixXd::Identity(2, 2);
+  d.output_excitation = Eigen::MatrixXd::Zero(2, 2);
+  d.output_names = {"a", "b"};
+  return System(std::move(d));
+}
+
+TEST(AftBasis, MultiplicationMatrixEqualsDirectProduct) {
+  const AftBasis basis(5, 32);
+  Eigen::VectorXd w(32), sums(21);
+  for (int n = 0; n < 32; ++n) w[n] = std::exp(std::sin(basis.phase(n))) + (n % 3);
+  Eigen::MatrixXd a(11, 11);
+  basis.multiplication_matrix(w, sums, a);
+  const Eigen::MatrixXd direct = basis.analysis().transpose() * w.asDiagonal() * basis.synthesis().transpose();
+  EXPECT_LT((a - direct).cwiseAbs().maxCoeff(), 1e-13);
+}
+
+// Central differences of the analytic Jacobian, in x and in lambda, at a
+// point where the dead zone is crossed (the kinks make FD exact only away
+// from sample crossings: the step is small against the sample spacing).
+void expect_jacobian_matches(HarmonicBalance& hb, const Eigen::VectorXd& z) {
+  const int nx = hb.num_unknowns();
+  RowMatrix jac(nx, nx + 1);
+  Eigen::VectorXd r(nx), rp(nx), rm(nx);
+  ASSERT_TRUE(hb.Evaluate(z.data(), r.data(), jac.data()));
+  Eigen::VectorXd r2(nx);
+  ASSERT_TRUE(hb.Evaluate(z.data(), r2.data(), nullptr));
+  EXPECT_LT((r - r2).cwiseAbs().maxCoeff(), 1e-14);
+  const double h = 1e-7;
+  double worst = 0.0;
+  for (int c = 0; c <= nx; ++c) {
+    Eigen::VectorXd zp = z, zm = z;
+    zp[c] += h;
+    zm[c] -= h;
+    hb.Evaluate(zp.data(), rp.data(), nullptr);
+    hb.Evaluate(zm.data(), rm.data(), nullptr);
+    const Eigen::VectorXd fd = (rp - rm) / (2 * h);
+    worst = std::max(worst, (fd - jac.col(c)).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst, 1e-6 * std::max(1.0, jac.cwiseAbs().maxCoeff()));
+}
+
+TEST(HarmonicBalance, JacobianMatchesFiniteDifferences) {
+  const System s = two_dof_system(0.3);
+  for (HbmParameter p : {HbmParameter::kFrequency, HbmParameter::kExcitationScale}) {
+    for (int nu : {1, 2}) {
+      HbmOptions o;
+      o.harmonics = 5;
+      o.subharmonic = nu;
+      o.parameter = p;
+      o.omega = 0.9;
+      HarmonicBalance hb(s, o);
+      Eigen::VectorXd z = hb.initial_guess(p == HbmParameter::kFrequency ? 0.9 : 1.3);
+      // Make the deflection cross the dead zone: large first harmonic.
+      z[2] += 0.7;
+      z[5] -= 0.4;
+      z[6] += 0.1;
+      expect_jacobian_matches(hb, z);
+    }
+  }
+}
+
+TEST(HarmonicBalance, LinearCaseEqualsClosedFormResponse) {
+  // b = 0 and no ripple: the AFT is exact and HBM is the linear FRF.
+  SystemDefinition d;
+  const System ref = two_dof_system(0.0);
+  d.mass = ref.mass();
+  d.damping = ref.damping();
+  d.stiffness = ref.stiffness();
+  for (Element e : ref.elements()) {
+    e.half_gap = 0.0;
+    e.stiffness = FourierSeries::constant(e.stiffness.mean);
+    d.elements.push_back(e);
+  }
+  d.force = ref.force();
+  d.output_map = ref.output_map();
+  d.output_excitation = ref.output_excitation();
+  d.output_names = ref.output_names();
+  const System s(std::move(d));
+  HbmOptions o;
+  o.harmonics = 3;
+  o.omega = 0.77;
+  const HbmSolution sol = hbm_solve(s, o, CorrectorOptions{}, Eigen::VectorXd(), true);
+  ASSERT_TRUE(sol.converged) << sol.message;
+  const Eigen::VectorXcd y = linear_response(s, 0.77, 1);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_NEAR(sol.outputs.output_coefficients(k, 1), y[k].real(), 1e-10);
+    EXPECT_NEAR(sol.outputs.output_coefficients(k, 2), -y[k].imag(), 1e-10);
+  }
+  EXPECT_TRUE(sol.stability.stable);
+}
+
+TEST(HbmContinuation, GearPairSofteningHasTwoFolds) {
+  GearPairInput in;
+  in.zeta = 0.05;
+  in.Fm = 0.1;
+  in.Fa = 0.08;
+  const System s = assemble_gear_pair(in);
+  HbmOptions o;
+  o.harmonics = 7;
+  ContinuationOptions c;
+  c.lambda_start = 0.5;
+  c.lambda_end = 1.5;
+  const HbmBranch b = hbm_continuation(s, o, c, true);
+  EXPECT_EQ(b.continuation.stop, StopReason::kRangeEnd) << b.continuation.message;
+  ASSERT_EQ(b.folds.size(), 2u);
+  for (const HbmSolution& f : b.folds) {
+    EXPECT_TRUE(f.converged);
+    EXPECT_GT(f.outputs.omega, 0.6);
+    EXPECT_LT(f.outputs.omega, 1.05);
+  }
+  // Between the folds the middle branch is unstable (a saddle).
+  int unstable = 0;
+  for (const HbmSolution& p : b.points) unstable += p.stability.stable ? 0 : 1;
+  EXPECT_GT(unstable, 0);
+}
+
+}  // namespace
+}  // namespace pg
