@@ -72,7 +72,7 @@ void AftBasis::multiplication_matrix(const Eigen::Ref<const Eigen::VectorXd>& w,
 }
 
 int default_samples(int harmonics, int extra_harmonics) {
-  const int need = std::max(4 * harmonics + 4, 2 * (harmonics + extra_harmonics) + 1);
+  const int need = std::max(16 * (harmonics + 1), 2 * (harmonics + extra_harmonics) + 1);
   int n = 1;
   while (n < need) n *= 2;
   return n;

@@ -49,6 +49,21 @@ class Tracer {
     return c;
   }
 
+  CorrectorResult correct_sphere(Eigen::VectorXd& z, const Eigen::VectorXd& center, double radius) {
+    const auto t0 = Clock::now();
+    CorrectorResult c = corrector_.solve_on_sphere(z, center, weights_, radius);
+    out_.corrector_seconds += seconds_since(t0);
+    out_.corrector_solves += 1;
+    out_.corrector_iterations += c.iterations;
+    out_.residual_evaluations += c.residual_evaluations;
+    out_.jacobian_evaluations += c.jacobian_evaluations;
+    return c;
+  }
+
+  double distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
+    return std::sqrt((a - b).dot(weights_.cwiseProduct(a - b)));
+  }
+
   CorrectorResult correct_fixed(Eigen::VectorXd& z, double lambda) {
     z[n_] = lambda;
     Eigen::VectorXd dir = Eigen::VectorXd::Zero(n_ + 1);
@@ -112,7 +127,8 @@ ContinuationFold Tracer::locate_fold(const Eigen::VectorXd& za, const Eigen::Vec
     if (!correct(z, ref, dir).converged || !tangent(z, ta, &t)) break;
     const double g = scaled_lambda(t);
     fold.z = z;
-    if (std::abs(g) <= options_.fold_tolerance || (s_hi - s_lo) < 1e-12 * ds) {
+    // A bracket shrunk to nothing with g still finite is a corner fold.
+    if (std::abs(g) <= options_.fold_tolerance || (s_hi - s_lo) < 1e-9 * ds) {
       fold.converged = true;
       break;
     }
@@ -202,6 +218,7 @@ ContinuationResult continue_branch(ParametricResidual& residual, const Eigen::Ve
   record(z, t, c, 0.0);
 
   double ds = o.initial_step;
+  int turn_refusals = 0;
   Eigen::VectorXd zc(n + 1);
   while (true) {
     if (static_cast<int>(out.points.size()) >= o.max_points) {
@@ -212,12 +229,32 @@ ContinuationResult continue_branch(ParametricResidual& residual, const Eigen::Ve
     zc = pred;
     c = tr.correct(zc, pred, tr.weights().cwiseProduct(t));
     bool ok = c.converged && tr.tangent(zc, t, &tn);
+    if (!c.converged) {
+      // Corner fallback: the sphere of radius ds around z meets the next
+      // piece even where it turns back by more than 90 degrees; refuse the
+      // point we came from (z - ds t).
+      Eigen::VectorXd zs = pred;
+      const CorrectorResult cs = tr.correct_sphere(zs, z, ds);
+      if (cs.converged && tr.distance(zs, z - ds * t) > 0.5 * ds) {
+        const Eigen::VectorXd secant = zs - z;
+        if (tr.tangent(zs, secant, &tn)) {
+          c = cs;
+          zc = zs;
+          ok = true;
+          turn_refusals = 3;  // a corner by construction
+        }
+      }
+    }
     std::string why = c.converged ? "tangent failed" : c.message;
     if (ok) {
       const double cosang = std::clamp(tn.dot(tr.weights().cwiseProduct(t)), -1.0, 1.0);
-      if (std::acos(cosang) > o.max_turn_angle && ds > o.min_step / o.shrink) {
+      // A turn that persists while the step shrinks is a corner of the
+      // branch (the AFT's piecewise-smooth residual), not a missed turn:
+      // accept it after three refusals.
+      if (turn_refusals < 3 && std::acos(cosang) > o.max_turn_angle && ds > o.min_step / o.shrink) {
         ok = false;
         why = "tangent turned too far";
+        turn_refusals += 1;
       }
     }
     if (!ok) {
@@ -230,6 +267,7 @@ ContinuationResult continue_branch(ParametricResidual& residual, const Eigen::Ve
       }
       continue;
     }
+    turn_refusals = 0;
     if (o.locate_folds && (tn[n] > 0.0) != (t[n] > 0.0)) {
       ContinuationFold f = tr.locate_fold(z, t, zc, tn, ds);
       f.after_point = static_cast<int>(out.points.size()) - 1;

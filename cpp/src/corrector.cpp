@@ -25,6 +25,16 @@ class AugmentedCost final : public ceres::CostFunction {
                       const Eigen::Ref<const Eigen::VectorXd>& direction) {
     reference_ = reference;
     direction_ = direction;
+    radius_ = 0.0;
+  }
+
+  // Sphere |z - center|_W = radius instead of the plane (radius > 0):
+  // c = (|z - center|_W^2 - radius^2) / (2 radius).
+  void set_sphere(const Eigen::Ref<const Eigen::VectorXd>& center,
+                  const Eigen::Ref<const Eigen::VectorXd>& weights, double radius) {
+    reference_ = center;
+    direction_ = weights;
+    radius_ = radius;
   }
 
   // Jacobian row-major (n+1) x (n+1): the first n rows are exactly the
@@ -35,10 +45,15 @@ class AugmentedCost final : public ceres::CostFunction {
     double* jac = (jacobians != nullptr) ? jacobians[0] : nullptr;
     if (!residual_.Evaluate(z, residuals, jac)) return false;
     const Eigen::Map<const Eigen::VectorXd> zv(z, n_ + 1);
-    residuals[n_] = direction_.dot(zv - reference_);
-    if (jac != nullptr) {
-      Eigen::Map<Eigen::VectorXd>(jac + static_cast<std::ptrdiff_t>(n_) * (n_ + 1), n_ + 1) =
-          direction_;
+    Eigen::Map<Eigen::VectorXd> last(jac + static_cast<std::ptrdiff_t>(n_) * (n_ + 1), n_ + 1);
+    if (radius_ > 0.0) {
+      double q = 0.0;
+      for (int i = 0; i <= n_; ++i) q += direction_[i] * (zv[i] - reference_[i]) * (zv[i] - reference_[i]);
+      residuals[n_] = (q - radius_ * radius_) / (2.0 * radius_);
+      if (jac != nullptr) last = direction_.cwiseProduct(zv - reference_) / radius_;
+    } else {
+      residuals[n_] = direction_.dot(zv - reference_);
+      if (jac != nullptr) last = direction_;
     }
     return std::isfinite(residuals[n_]);
   }
@@ -48,6 +63,7 @@ class AugmentedCost final : public ceres::CostFunction {
   int n_;
   Eigen::VectorXd reference_;
   Eigen::VectorXd direction_;
+  double radius_ = 0.0;
 };
 
 // Stops Ceres as soon as the residual meets our absolute tolerance, so no
@@ -110,6 +126,8 @@ struct Corrector::Impl {
   Eigen::VectorXd buffer;  // the parameter block, address fixed for life
   std::unique_ptr<ceres::Problem> problem;
   ceres::Solver::Options solver;
+
+  CorrectorResult run(Eigen::Ref<Eigen::VectorXd> z);
 };
 
 Corrector::Corrector(ParametricResidual& residual, const CorrectorOptions& options) {
@@ -130,6 +148,23 @@ CorrectorResult Corrector::solve(Eigen::Ref<Eigen::VectorXd> z,
     throw std::invalid_argument("Corrector::solve: vectors must have n + 1 entries");
   }
   s.cost->set_constraint(reference, direction);
+  return impl_->run(z);
+}
+
+CorrectorResult Corrector::solve_on_sphere(Eigen::Ref<Eigen::VectorXd> z,
+                                           const Eigen::Ref<const Eigen::VectorXd>& center,
+                                           const Eigen::Ref<const Eigen::VectorXd>& weights,
+                                           double radius) {
+  Impl& s = *impl_;
+  if (z.size() != s.n + 1 || center.size() != s.n + 1 || weights.size() != s.n + 1 || !(radius > 0.0)) {
+    throw std::invalid_argument("Corrector::solve_on_sphere: bad sizes or radius");
+  }
+  s.cost->set_sphere(center, weights, radius);
+  return impl_->run(z);
+}
+
+CorrectorResult Corrector::Impl::run(Eigen::Ref<Eigen::VectorXd> z) {
+  Impl& s = *this;
   s.buffer = z;
   ceres::Solver::Summary summary;
   ceres::Solve(s.solver, s.problem.get(), &summary);

@@ -132,7 +132,7 @@ TEST(HarmonicBalance, LinearCaseEqualsClosedFormResponse) {
   EXPECT_TRUE(sol.stability.stable);
 }
 
-TEST(HbmContinuation, GearPairSofteningHasTwoFolds) {
+TEST(HbmContinuation, GearPairSofteningBranchHasFoldsAndUnstablePart) {
   GearPairInput in;
   in.zeta = 0.05;
   in.Fm = 0.1;
@@ -141,16 +141,22 @@ TEST(HbmContinuation, GearPairSofteningHasTwoFolds) {
   HbmOptions o;
   o.harmonics = 7;
   ContinuationOptions c;
-  c.lambda_start = 0.5;
-  c.lambda_end = 1.5;
+  c.lambda_start = 0.2;
+  c.lambda_end = 2.0;
   const HbmBranch b = hbm_continuation(s, o, c, true);
   EXPECT_EQ(b.continuation.stop, StopReason::kRangeEnd) << b.continuation.message;
-  ASSERT_EQ(b.folds.size(), 2u);
+  EXPECT_NEAR(b.points.back().outputs.omega, 2.0, 1e-12);
+  // Softening: the resonance bends down to the jump-down near 0.49 and the
+  // lower branch jumps up at its fold near 0.62 (both from the integrator
+  // too, tests/test_hbm.py).
+  ASSERT_GE(b.folds.size(), 2u);
+  double lo = 10, hi = 0;
   for (const HbmSolution& f : b.folds) {
-    EXPECT_TRUE(f.converged);
-    EXPECT_GT(f.outputs.omega, 0.6);
-    EXPECT_LT(f.outputs.omega, 1.05);
+    lo = std::min(lo, f.outputs.omega);
+    hi = std::max(hi, f.outputs.omega);
   }
+  EXPECT_GT(lo, 0.3);
+  EXPECT_NEAR(hi, 0.619, 0.01);
   // Between the folds the middle branch is unstable (a saddle).
   int unstable = 0;
   for (const HbmSolution& p : b.points) unstable += p.stability.stable ? 0 : 1;

@@ -49,8 +49,12 @@ class AftBasis {
   Eigen::MatrixXd sum_table_;  // N x (4H+1): [1, cos p, sin p]/N, p <= 2H
 };
 
-// Smallest power of two >= max(4H + 4, 2 (H + extra) + 1): the default
+// Smallest power of two >= max(16 (H + 1), 2 (H + extra) + 1): the default
 // sample count (extra = highest harmonic of the stiffness/excitation data).
+// 4H + 4 suffices for smooth forces, but the dead zone's kinks make the AFT
+// residual piecewise smooth with corners of size ~1/N: at N = 4H + 4 the
+// gear pair's branch has corner folds the continuation cannot pass
+// (tests/test_hbm.py::test_default_samples_pass_the_gear_pair_branch).
 int default_samples(int harmonics, int extra_harmonics);
 
 }  // namespace pg

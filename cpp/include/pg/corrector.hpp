@@ -55,6 +55,13 @@ class Corrector {
                         const Eigen::Ref<const Eigen::VectorXd>& reference,
                         const Eigen::Ref<const Eigen::VectorXd>& direction);
 
+  // Same with the sphere |z - center|_W = radius (W = diag(weights)) as
+  // the extra equation: the fallback at corners of a piecewise-smooth branch
+  // where the plane orthogonal to the old tangent misses the next piece.
+  CorrectorResult solve_on_sphere(Eigen::Ref<Eigen::VectorXd> z,
+                                  const Eigen::Ref<const Eigen::VectorXd>& center,
+                                  const Eigen::Ref<const Eigen::VectorXd>& weights, double radius);
+
   // Fixed-parameter solve: lambda held at z[n].
   CorrectorResult solve_at_fixed_parameter(Eigen::Ref<Eigen::VectorXd> z);
 
