@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from importlib.metadata import PackageNotFoundError, version
 
-from . import parameters
+from . import hbm, parameters
 from .models import GearPairModel, Model, PlanetaryModel, StaticState
 from .parameters import ParameterError, Parameters
 
@@ -28,5 +28,6 @@ __all__ = [
     "PlanetaryModel",
     "StaticState",
     "__version__",
+    "hbm",
     "parameters",
 ]

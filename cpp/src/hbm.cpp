@@ -95,8 +95,9 @@ HarmonicBalance::HarmonicBalance(const System& system, const HbmOptions& options
     }
   }
   const ForceSeries& f = system.force();
+  force_mean_ = Eigen::MatrixXd::Zero(n, nc_);
+  force_mean_.col(0) = f.mean;
   force_coeffs_ = Eigen::MatrixXd::Zero(n, nc_);
-  force_coeffs_.col(0) = f.mean;
   for (int h = 1; h <= f.cos_coeffs.cols() && h * nu <= H; ++h) {
     force_coeffs_.col(AftBasis::cos_index(h * nu)) = f.cos_coeffs.col(h - 1);
     force_coeffs_.col(AftBasis::sin_index(h * nu)) = f.sin_coeffs.col(h - 1);
@@ -159,7 +160,8 @@ bool HarmonicBalance::Evaluate(const double* z, double* r, double* jac) {
   }
   fcoef_.noalias() = basis_.analysis().transpose() * force_;
   R.noalias() = G * fcoef_.transpose();
-  R -= force_coeffs_;
+  R -= force_mean_;
+  R -= eps * force_coeffs_;
   R -= (eps * omega) * damping_excitation_;
   if (!jac) {
     add_linear_part(omega, z, r, nullptr, nullptr);
@@ -191,6 +193,7 @@ bool HarmonicBalance::Evaluate(const double* z, double* r, double* jac) {
     fcoef_.noalias() = basis_.analysis().transpose() * delta_;
     dlam_.noalias() = -G * fcoef_.transpose();
     dlam_ -= omega * damping_excitation_;
+    dlam_ -= force_coeffs_;
   }
   for (int i = 0; i < nx; ++i) jac[i * (nx + 1) + nx] = dlam_.data()[i];
   return true;
@@ -252,7 +255,7 @@ Eigen::VectorXd HarmonicBalance::initial_guess(double lambda) const {
                                (iw * iw) * system_.mass().cast<cd>();
     Eigen::VectorXcd rhs = Eigen::VectorXcd::Zero(n);
     if (h <= f.cos_coeffs.cols()) {
-      rhs = f.cos_coeffs.col(h - 1).cast<cd>() - cd(0, 1) * f.sin_coeffs.col(h - 1).cast<cd>();
+      rhs = eps * (f.cos_coeffs.col(h - 1).cast<cd>() - cd(0, 1) * f.sin_coeffs.col(h - 1).cast<cd>());
     }
     for (int j = 0; j < elements_; ++j) {
       const Element& e = system_.element(j);

@@ -1,6 +1,7 @@
 #include "pg/hbm_branch.hpp"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 
 namespace pg {
@@ -12,6 +13,47 @@ double since(Clock::time_point t0) {
 }
 
 }  // namespace
+
+bool hbm_start(const System& system, const HbmOptions& options, double omega,
+               const CorrectorOptions& corrector, Eigen::VectorXd* z, std::string* message) {
+  HbmOptions o = options;
+  o.parameter = HbmParameter::kFrequency;
+  o.omega = omega;
+  HarmonicBalance hb(system, o);
+  Corrector corr(hb, corrector);
+  *z = hb.initial_guess(omega);
+  const CorrectorResult direct = corr.solve_at_fixed_parameter(*z);
+  if (direct.converged) return true;
+  // Homotopy: epsilon from 0 (where the linear guess is exact up to the
+  // static dead zones) to its target at fixed Omega.
+  HbmOptions oe = o;
+  oe.parameter = HbmParameter::kExcitationScale;
+  HarmonicBalance he(system, oe);
+  ContinuationOptions ce;
+  ce.lambda_start = 0.0;
+  ce.lambda_end = o.excitation_scale;
+  ce.parameter_scale = std::max(std::abs(o.excitation_scale), 1e-12);
+  ce.locate_folds = false;
+  ce.corrector = corrector;
+  if (o.excitation_scale == 0.0) {
+    if (message) *message = "no solution at the start: " + direct.message;
+    return false;
+  }
+  const ContinuationResult h = continue_branch(he, he.initial_guess(0.0), ce);
+  if (h.stop != StopReason::kRangeEnd || h.points.empty() ||
+      std::abs(h.points.back()[h.points.back().size() - 1] - o.excitation_scale) > 1e-6) {
+    if (message) {
+      *message = "no solution at the start: " + direct.message +
+                 "; excitation homotopy stopped: " + h.message;
+    }
+    return false;
+  }
+  *z = h.points.back();
+  (*z)[z->size() - 1] = omega;
+  const CorrectorResult polish = corr.solve_at_fixed_parameter(*z);
+  if (!polish.converged && message) *message = polish.message;
+  return polish.converged;
+}
 
 HillStability hbm_stability(HarmonicBalance& hb, const Eigen::VectorXd& z, double tolerance) {
   const int nx = hb.num_unknowns();
@@ -47,7 +89,17 @@ HbmSolution hbm_solve(const System& system, HbmOptions options, const CorrectorO
   Eigen::VectorXd z = guess.size() == 0 ? hb.initial_guess(options.omega) : guess;
   if (z.size() != nx + 1) throw std::invalid_argument("hbm_solve: guess must have n (2H+1) + 1 entries");
   z[nx] = options.omega;
-  const CorrectorResult c = corr.solve_at_fixed_parameter(z);
+  CorrectorResult c = corr.solve_at_fixed_parameter(z);
+  if (!c.converged && guess.size() == 0) {
+    std::string why;
+    Eigen::VectorXd zh;
+    if (hbm_start(system, options, options.omega, corrector, &zh, &why)) {
+      z = zh;
+      c = corr.solve_at_fixed_parameter(z);
+    } else {
+      c.message = why;
+    }
+  }
   HbmSolution s = hbm_postprocess(hb, z, stability && c.converged, tolerance);
   s.converged = c.converged;
   s.iterations = c.iterations;
@@ -63,7 +115,17 @@ HbmBranch hbm_continuation(const System& system, const HbmOptions& options,
   HbmBranch branch;
   HarmonicBalance hb(system, options);
   branch.samples = hb.basis().samples();
-  branch.continuation = continue_branch(hb, hb.initial_guess(copt.lambda_start), copt, progress);
+  Eigen::VectorXd z0 = hb.initial_guess(copt.lambda_start);
+  if (options.parameter == HbmParameter::kFrequency) {
+    std::string why;
+    if (!hbm_start(system, options, copt.lambda_start, copt.corrector, &z0, &why)) {
+      branch.continuation.stop = StopReason::kStartFailed;
+      branch.continuation.message = why;
+      branch.seconds = since(t0);
+      return branch;
+    }
+  }
+  branch.continuation = continue_branch(hb, z0, copt, progress);
   const ContinuationResult& c = branch.continuation;
   const auto post = [&](const Eigen::VectorXd& z) {
     const auto ta = Clock::now();

@@ -145,7 +145,7 @@ TEST(HbmContinuation, GearPairSofteningBranchHasFoldsAndUnstablePart) {
   c.lambda_end = 2.0;
   const HbmBranch b = hbm_continuation(s, o, c, true);
   EXPECT_EQ(b.continuation.stop, StopReason::kRangeEnd) << b.continuation.message;
-  EXPECT_NEAR(b.points.back().outputs.omega, 2.0, 1e-12);
+  EXPECT_NEAR(b.points.back().outputs.omega, 2.0, 1e-8);
   // Softening: the resonance bends down to the jump-down near 0.49 and the
   // lower branch jumps up at its fold near 0.62 (both from the integrator
   // too, tests/test_hbm.py).

@@ -29,7 +29,9 @@ namespace pg {
 // Which scalar the residual's parameter lambda (last entry of z) is.
 enum class HbmParameter {
   kFrequency,        // Omega (excitation scale fixed)
-  kExcitationScale,  // epsilon multiplying every e_j(theta) (Omega fixed)
+  // epsilon multiplying every e_j(theta) and the harmonics of F(theta) (the
+  // mean load stays): the dynamic excitation's amplitude (Omega fixed).
+  kExcitationScale,
 };
 
 struct HbmOptions {
@@ -107,7 +109,8 @@ class HarmonicBalance final : public ParametricResidual {
   // Precomputed, independent of x and lambda.
   Eigen::MatrixXd stiffness_samples_;   // N x m: k_j(nu phi_n)
   Eigen::MatrixXd excitation_samples_;  // N x m: e_j(nu phi_n)
-  Eigen::MatrixXd force_coeffs_;        // dofs x nc: F(theta)
+  Eigen::MatrixXd force_mean_;          // dofs x nc: mean of F
+  Eigen::MatrixXd force_coeffs_;        // dofs x nc: harmonics of F(theta)
   Eigen::MatrixXd excitation_coeffs_;   // m x nc: e_j(theta), truncated
   Eigen::MatrixXd damping_excitation_;  // dofs x nc: sum_j c_j g_j de_j/dtheta
   Eigen::MatrixXd outer_;               // dofs^2 x m: vec(g_j g_j^T)

@@ -38,6 +38,13 @@ struct HbmBranch {
   double output_seconds = 0.0;
 };
 
+// A solution at frequency omega: the corrector from the linear guess, else
+// a homotopy in the excitation scale from 0 to options.excitation_scale at
+// fixed omega (contact loss makes the linear guess poor at large errors).
+// Returns false with the reasons in *message.
+bool hbm_start(const System& system, const HbmOptions& options, double omega,
+               const CorrectorOptions& corrector, Eigen::VectorXd* z, std::string* message);
+
 // Hill stability of the solution z = [x; lambda].
 HillStability hbm_stability(HarmonicBalance& hb, const Eigen::VectorXd& z, double tolerance);
 
