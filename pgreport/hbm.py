@@ -30,6 +30,7 @@ __all__ = [
     "CorrectorSettings",
     "Fold",
     "Point",
+    "StabilitySettings",
     "continuation",
     "continuation_in_excitation",
     "solve",
@@ -64,6 +65,30 @@ class CorrectorSettings:
         c.residual_tolerance = self.residual_tolerance
         c.dense_solver = getattr(_core.DenseSolver, self.dense_solver)
         return c
+
+
+@dataclass(frozen=True)
+class StabilitySettings:
+    """Stability of each point (mirrors pg::StabilityOptions)."""
+
+    enabled: bool = True
+    method: str = "monodromy"  # or "hill" (Hill's method)
+    tolerance: float = 1e-6
+    monodromy_samples: int = 512
+
+    def __post_init__(self) -> None:
+        _check(self.method in ("hill", "monodromy"), "method",
+               f"must be 'hill' or 'monodromy' (got {self.method!r})")
+        _check(self.tolerance >= 0, "tolerance", "must be >= 0")
+        _check(self.monodromy_samples >= 8, "monodromy_samples", "must be >= 8")
+
+    def to_core(self, enabled: bool = True) -> _core.StabilityOptions:
+        s = _core.StabilityOptions()
+        s.enabled = bool(self.enabled and enabled)
+        s.method = getattr(_core.StabilityMethod, self.method)
+        s.tolerance = self.tolerance
+        s.monodromy_samples = self.monodromy_samples
+        return s
 
 
 @dataclass(frozen=True)
@@ -202,13 +227,14 @@ def _point(model, s) -> Point:
 
 def solve(model, omega: float, harmonics: int = 7, *, samples: int = 0, subharmonic: int = 1,
           excitation_scale: float = 1.0, output_samples: int = 512, stability: bool = True,
-          guess: np.ndarray | None = None, corrector: CorrectorSettings = CorrectorSettings()) -> Point:
+          guess: np.ndarray | None = None, corrector: CorrectorSettings = CorrectorSettings(),
+          stability_settings: StabilitySettings = StabilitySettings()) -> Point:
     """One periodic solution at frequency ``omega`` (the corrector from the
     linear guess, else an excitation homotopy).  A failure is returned as
     ``converged=False`` with Ceres' message, never silently."""
     o = _options(model, harmonics, samples, subharmonic, output_samples, omega, excitation_scale, "frequency")
     g = np.zeros(0) if guess is None else np.asarray(guess, dtype=float)
-    s = _core.hbm_solve(model.system, o, corrector.to_core(), g, stability, 1e-6)
+    s = _core.hbm_solve(model.system, o, corrector.to_core(), g, stability_settings.to_core(stability))
     return _point(model, s)
 
 
@@ -217,13 +243,15 @@ def continuation(model, omega_range: tuple[float, float] = (0.2, 2.0), harmonics
                  output_samples: int = 512, stability: bool = True, output: str | None = None,
                  settings: ContinuationSettings = ContinuationSettings(),
                  corrector: CorrectorSettings = CorrectorSettings(),
+                 stability_settings: StabilitySettings = StabilitySettings(),
                  progress: ProgressCallback | None = None) -> Branch:
     """The branch of periodic solutions over Omega in ``omega_range``,
     through its folds, with stability, regimes and jump frequencies."""
     lo, hi = (float(v) for v in omega_range)
     _check(lo > 0 and hi > 0 and lo != hi, "omega_range", "needs two different positive frequencies")
     o = _options(model, harmonics, samples, subharmonic, output_samples, lo, excitation_scale, "frequency")
-    return _run(model, o, settings.to_core(lo, hi, corrector), stability, output, progress)
+    return _run(model, o, settings.to_core(lo, hi, corrector), stability_settings.to_core(stability),
+                output, progress)
 
 
 def continuation_in_excitation(model, omega: float, scale_range: tuple[float, float] = (0.0, 1.0),
@@ -232,6 +260,7 @@ def continuation_in_excitation(model, omega: float, scale_range: tuple[float, fl
                                output: str | None = None,
                                settings: ContinuationSettings = ContinuationSettings(),
                                corrector: CorrectorSettings = CorrectorSettings(),
+                               stability_settings: StabilitySettings = StabilitySettings(),
                                progress: ProgressCallback | None = None) -> Branch:
     """The same continuation in the scale epsilon of the dynamic excitation
     (every transmission error e_j and the harmonics of the external force;
@@ -240,7 +269,8 @@ def continuation_in_excitation(model, omega: float, scale_range: tuple[float, fl
     o = _options(model, harmonics, samples, subharmonic, output_samples, omega, a, "excitation_scale")
     if settings.parameter_scale == 0.0:
         settings = _replace(settings, parameter_scale=max(abs(b - a), 1e-12))
-    return _run(model, o, settings.to_core(a, b, corrector), stability, output, progress)
+    return _run(model, o, settings.to_core(a, b, corrector), stability_settings.to_core(stability),
+                output, progress)
 
 
 def _replace(settings: ContinuationSettings, **changes) -> ContinuationSettings:
@@ -249,7 +279,7 @@ def _replace(settings: ContinuationSettings, **changes) -> ContinuationSettings:
     return ContinuationSettings(**values)
 
 
-def _run(model, o, copt, stability: bool, output: str | None, progress) -> Branch:
+def _run(model, o, copt, stability, output: str | None, progress) -> Branch:
     output = output or _default_output(model)
     _check(output in model.output_names, "output", f"unknown output {output!r}; valid: {model.output_names}")
     cb = None
@@ -257,7 +287,7 @@ def _run(model, o, copt, stability: bool, output: str | None, progress) -> Branc
         def cb(points: int, lam: float, step: float) -> bool:
             return progress(points, lam, step) is not False
     t0 = time.perf_counter()
-    raw = _core.hbm_continuation(model.system, o, copt, stability, 1e-6, cb)
+    raw = _core.hbm_continuation(model.system, o, copt, stability, cb)
     wall = time.perf_counter() - t0
     points = [_point(model, s) for s in raw.points]
     names, meshes = model.output_names, model.mesh_names

@@ -44,6 +44,16 @@ void register_hbm(py::module_& m) {
         return o.IsValid(&e) ? std::string() : e;
       });
 
+  py::enum_<StabilityMethod>(m, "StabilityMethod")
+      .value("hill", StabilityMethod::kHill)
+      .value("monodromy", StabilityMethod::kMonodromy);
+  py::class_<StabilityOptions>(m, "StabilityOptions")
+      .def(py::init<>())
+      .def_readwrite("enabled", &StabilityOptions::enabled)
+      .def_readwrite("method", &StabilityOptions::method)
+      .def_readwrite("tolerance", &StabilityOptions::tolerance)
+      .def_readwrite("monodromy_samples", &StabilityOptions::monodromy_samples);
+
   py::class_<CorrectorOptions>(m, "CorrectorOptions")
       .def(py::init<>())
       .def_readwrite("max_iterations", &CorrectorOptions::max_iterations)
@@ -134,16 +144,16 @@ void register_hbm(py::module_& m) {
   m.def(
       "hbm_solve",
       [](const System& s, const HbmOptions& o, const CorrectorOptions& c, const Eigen::VectorXd& guess,
-         bool stability, double tol) {
+         const StabilityOptions& st) {
         py::gil_scoped_release release;
-        return hbm_solve(s, o, c, guess, stability, tol);
+        return hbm_solve(s, o, c, guess, st);
       },
       py::arg("system"), py::arg("options"), py::arg("corrector"), py::arg("guess"),
-      py::arg("stability") = true, py::arg("stability_tolerance") = 1e-6);
+      py::arg("stability"));
 
   m.def(
       "hbm_continuation",
-      [](const System& s, const HbmOptions& o, const ContinuationOptions& c, bool stability, double tol,
+      [](const System& s, const HbmOptions& o, const ContinuationOptions& c, const StabilityOptions& st,
          std::function<bool(int, double, double)> progress) {
         ProgressCallback cb;
         if (progress) {
@@ -153,10 +163,10 @@ void register_hbm(py::module_& m) {
           };
         }
         py::gil_scoped_release release;
-        return hbm_continuation(s, o, c, stability, tol, cb);
+        return hbm_continuation(s, o, c, st, cb);
       },
-      py::arg("system"), py::arg("options"), py::arg("continuation"), py::arg("stability") = true,
-      py::arg("stability_tolerance") = 1e-6, py::arg("progress") = nullptr);
+      py::arg("system"), py::arg("options"), py::arg("continuation"), py::arg("stability"),
+      py::arg("progress") = nullptr);
 
   // Residual and Jacobian at z (tests, benchmarks).
   m.def(

@@ -341,3 +341,49 @@ void HarmonicBalance::hill_matrices(double omega, Eigen::MatrixXd* delta1,
 }
 
 }  // namespace pg
+
+namespace pg {
+
+Eigen::MatrixXd HarmonicBalance::monodromy(const Eigen::Ref<const Eigen::VectorXd>& z,
+                                           int samples) const {
+  const int n = dofs_, m = elements_, H = harmonics(), nu = options_.subharmonic;
+  const double lambda = z[n * nc_];
+  const double omega = omega_at(lambda), eps = scale_at(lambda);
+  const double h = 2.0 * M_PI * nu / omega / samples;
+  const Eigen::Map<const Eigen::MatrixXd> Q(z.data(), n, nc_);
+  const Eigen::MatrixXd modal = system_.directions().transpose() * Q;  // m x nc
+  const Eigen::MatrixXd minv = system_.mass_factor().solve(Eigen::MatrixXd::Identity(n, n));
+  const Eigen::MatrixXd damp = -minv * system_.total_damping();
+  const Eigen::MatrixXd& G = system_.directions();
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(2 * n, 2 * n), kq(n, n);
+  a.topRightCorner(n, n).setIdentity();
+  a.bottomRightCorner(n, n) = damp;
+  Eigen::MatrixXd phi = Eigen::MatrixXd::Identity(2 * n, 2 * n), term(2 * n, 2 * n), next(2 * n, 2 * n);
+  Eigen::VectorXd basis(nc_);
+  for (int s = 0; s < samples; ++s) {
+    const double ph = 2.0 * M_PI * s / samples;
+    basis[0] = 1.0;
+    for (int k = 1; k <= H; ++k) {
+      basis[AftBasis::cos_index(k)] = std::cos(k * ph);
+      basis[AftBasis::sin_index(k)] = std::sin(k * ph);
+    }
+    kq = system_.stiffness();
+    for (int j = 0; j < m; ++j) {
+      const Element& e = system_.element(j);
+      const double d = modal.row(j).dot(basis) - eps * e.excitation.value(nu * ph);
+      const double slope = e.stiffness.value(nu * ph) * dead_zone_slope(d, e.half_gap);
+      if (slope != 0.0) kq += slope * G.col(j) * G.col(j).transpose();
+    }
+    a.bottomLeftCorner(n, n).noalias() = -minv * kq;
+    // phi <- exp(h a) phi by Horner: phi + h a (phi + h a / 2 (phi + ...)).
+    term = phi;
+    for (int k = 6; k >= 1; --k) {
+      next.noalias() = a * term;
+      term = phi + (h / k) * next;
+    }
+    phi = term;
+  }
+  return phi;
+}
+
+}  // namespace pg

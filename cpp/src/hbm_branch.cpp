@@ -55,33 +55,47 @@ bool hbm_start(const System& system, const HbmOptions& options, double omega,
   return polish.converged;
 }
 
-HillStability hbm_stability(HarmonicBalance& hb, const Eigen::VectorXd& z, double tolerance) {
+bool StabilityOptions::IsValid(std::string* error) const {
+  if (!(tolerance >= 0.0) || monodromy_samples < 8) {
+    if (error) *error = "tolerance must be >= 0 and monodromy_samples >= 8";
+    return false;
+  }
+  return true;
+}
+
+HillStability hbm_stability(HarmonicBalance& hb, const Eigen::VectorXd& z,
+                            const StabilityOptions& so) {
   const int nx = hb.num_unknowns();
+  const double omega = hb.omega_at(z[nx]);
+  const double period = 2.0 * M_PI * hb.options().subharmonic / omega;
+  if (so.method == StabilityMethod::kMonodromy) {
+    return monodromy_stability(hb.monodromy(z, so.monodromy_samples), period, so.tolerance);
+  }
   RowMatrix jac(nx, nx + 1);
   Eigen::VectorXd r(nx);
   hb.Evaluate(z.data(), r.data(), jac.data());
   const Eigen::MatrixXd d0 = jac.leftCols(nx);
   Eigen::MatrixXd d1, d2;
-  const double omega = hb.omega_at(z[nx]);
   hb.hill_matrices(omega, &d1, &d2);
-  const double period = 2.0 * M_PI * hb.options().subharmonic / omega;
-  return hill_stability(d0, d1, d2, hb.system().dofs(), period, tolerance);
+  return hill_stability(d0, d1, d2, hb.system().dofs(), period, so.tolerance);
 }
 
-HbmSolution hbm_postprocess(HarmonicBalance& hb, const Eigen::VectorXd& z, bool stability,
-                            double tolerance) {
+HbmSolution hbm_postprocess(HarmonicBalance& hb, const Eigen::VectorXd& z,
+                            const StabilityOptions& so) {
   HbmSolution s;
   s.z = z;
   s.outputs = hb.outputs(z);
-  if (stability) {
-    s.stability = hbm_stability(hb, z, tolerance);
+  if (so.enabled) {
+    s.stability = hbm_stability(hb, z, so);
     s.stability_computed = true;
   }
   return s;
 }
 
 HbmSolution hbm_solve(const System& system, HbmOptions options, const CorrectorOptions& corrector,
-                      const Eigen::VectorXd& guess, bool stability, double tolerance) {
+                      const Eigen::VectorXd& guess, const StabilityOptions& so) {
+  std::string err;
+  if (!so.IsValid(&err)) throw std::invalid_argument("StabilityOptions: " + err);
   options.parameter = HbmParameter::kFrequency;
   HarmonicBalance hb(system, options);
   Corrector corr(hb, corrector);
@@ -100,7 +114,9 @@ HbmSolution hbm_solve(const System& system, HbmOptions options, const CorrectorO
       c.message = why;
     }
   }
-  HbmSolution s = hbm_postprocess(hb, z, stability && c.converged, tolerance);
+  StabilityOptions sc = so;
+  sc.enabled = so.enabled && c.converged;
+  HbmSolution s = hbm_postprocess(hb, z, sc);
   s.converged = c.converged;
   s.iterations = c.iterations;
   s.residual_norm = c.residual_norm;
@@ -109,8 +125,10 @@ HbmSolution hbm_solve(const System& system, HbmOptions options, const CorrectorO
 }
 
 HbmBranch hbm_continuation(const System& system, const HbmOptions& options,
-                           const ContinuationOptions& copt, bool stability, double tolerance,
+                           const ContinuationOptions& copt, const StabilityOptions& so,
                            const ProgressCallback& progress) {
+  std::string err;
+  if (!so.IsValid(&err)) throw std::invalid_argument("StabilityOptions: " + err);
   const auto t0 = Clock::now();
   HbmBranch branch;
   HarmonicBalance hb(system, options);
@@ -129,11 +147,13 @@ HbmBranch hbm_continuation(const System& system, const HbmOptions& options,
   const ContinuationResult& c = branch.continuation;
   const auto post = [&](const Eigen::VectorXd& z) {
     const auto ta = Clock::now();
-    HbmSolution s = hbm_postprocess(hb, z, false, tolerance);
+    StabilityOptions none = so;
+    none.enabled = false;
+    HbmSolution s = hbm_postprocess(hb, z, none);
     branch.output_seconds += since(ta);
-    if (stability) {
+    if (so.enabled) {
       const auto tb = Clock::now();
-      s.stability = hbm_stability(hb, z, tolerance);
+      s.stability = hbm_stability(hb, z, so);
       s.stability_computed = true;
       branch.stability_seconds += since(tb);
     }

@@ -21,6 +21,41 @@ const char* instability_name(Instability i) {
   return "";
 }
 
+namespace {
+
+Instability classify(std::complex<double> mu) {
+  const double arg = std::abs(std::arg(mu));
+  constexpr double kAngle = 0.05;
+  if (arg < kAngle) return Instability::kFold;
+  return arg > M_PI - kAngle ? Instability::kPeriodDoubling : Instability::kNeimarkSacker;
+}
+
+}  // namespace
+
+HillStability monodromy_stability(const Eigen::MatrixXd& phi, double period, double tolerance) {
+  if (phi.rows() != phi.cols() || phi.rows() < 1 || !(period > 0.0)) {
+    throw std::invalid_argument("monodromy_stability: square matrix and period > 0 needed");
+  }
+  const Eigen::EigenSolver<Eigen::MatrixXd> es(phi, false);
+  if (es.info() != Eigen::Success) throw std::runtime_error("monodromy_stability: eigensolver failed");
+  Eigen::VectorXcd mu = es.eigenvalues();
+  std::vector<Eigen::Index> order(static_cast<size_t>(mu.size()));
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(),
+            [&](Eigen::Index i, Eigen::Index j) { return std::abs(mu[i]) > std::abs(mu[j]); });
+  HillStability out;
+  out.multipliers.resize(mu.size());
+  out.exponents.resize(mu.size());
+  for (Eigen::Index k = 0; k < mu.size(); ++k) {
+    out.multipliers[k] = mu[order[static_cast<size_t>(k)]];
+    out.exponents[k] = std::log(out.multipliers[k]) / period;
+  }
+  out.max_real = out.exponents[0].real();
+  out.stable = out.max_real <= tolerance;
+  if (!out.stable) out.kind = classify(out.multipliers[0]);
+  return out;
+}
+
 HillStability hill_stability(const Eigen::MatrixXd& d0, const Eigen::MatrixXd& d1,
                              const Eigen::MatrixXd& d2, int dofs, double period,
                              double tolerance) {
@@ -56,13 +91,7 @@ HillStability hill_stability(const Eigen::MatrixXd& d0, const Eigen::MatrixXd& d
   }
   out.max_real = out.exponents[0].real();
   out.stable = out.max_real <= tolerance;
-  if (!out.stable) {
-    const double arg = std::abs(std::arg(out.multipliers[0]));
-    constexpr double kAngle = 0.05;
-    out.kind = arg < kAngle ? Instability::kFold
-                            : (arg > M_PI - kAngle ? Instability::kPeriodDoubling
-                                                   : Instability::kNeimarkSacker);
-  }
+  if (!out.stable) out.kind = classify(out.multipliers[0]);
   return out;
 }
 

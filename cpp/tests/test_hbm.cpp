@@ -122,7 +122,7 @@ TEST(HarmonicBalance, LinearCaseEqualsClosedFormResponse) {
   HbmOptions o;
   o.harmonics = 3;
   o.omega = 0.77;
-  const HbmSolution sol = hbm_solve(s, o, CorrectorOptions{}, Eigen::VectorXd(), true);
+  const HbmSolution sol = hbm_solve(s, o, CorrectorOptions{}, Eigen::VectorXd(), StabilityOptions{});
   ASSERT_TRUE(sol.converged) << sol.message;
   const Eigen::VectorXcd y = linear_response(s, 0.77, 1);
   for (int k = 0; k < 2; ++k) {
@@ -143,7 +143,7 @@ TEST(HbmContinuation, GearPairSofteningBranchHasFoldsAndUnstablePart) {
   ContinuationOptions c;
   c.lambda_start = 0.2;
   c.lambda_end = 2.0;
-  const HbmBranch b = hbm_continuation(s, o, c, true);
+  const HbmBranch b = hbm_continuation(s, o, c, StabilityOptions{});
   EXPECT_EQ(b.continuation.stop, StopReason::kRangeEnd) << b.continuation.message;
   EXPECT_NEAR(b.points.back().outputs.omega, 2.0, 1e-8);
   // Softening: the resonance bends down to the jump-down near 0.49 and the

@@ -94,6 +94,13 @@ class HarmonicBalance final : public ParametricResidual {
   void hill_matrices(double omega, Eigen::MatrixXd* delta1,
                      Eigen::MatrixXd* delta2) const;
 
+  // Monodromy matrix (2 dofs square) of the linearised equation
+  //   M p'' + C_total p' + (K + sum_j k_j(theta) f_j'(delta_j(tau)) g_j g_j^T) p = 0
+  // about the solution z over one response period, the contact stiffness
+  // sampled at `samples` uniform phases and held over each interval,
+  // propagated by a 6th-order Taylor series of exp(h A) (|h A| << 1).
+  Eigen::MatrixXd monodromy(const Eigen::Ref<const Eigen::VectorXd>& z, int samples) const;
+
  private:
   // Frequency-domain part: K, C_total, M per harmonic (exact), into r, the
   // x-block of the row-major Jacobian (if jac) and dR/dOmega (if dr_domega).

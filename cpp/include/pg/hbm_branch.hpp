@@ -1,6 +1,6 @@
 // The harmonic balance solvers users call: one point, or a whole branch
 // (continuation.hpp over HarmonicBalance), each point with its outputs
-// (HbmPointOutputs) and Hill stability.
+// (HbmPointOutputs) and stability (Hill's method or the monodromy matrix).
 #pragma once
 
 #include <string>
@@ -14,6 +14,20 @@
 #include "pg/system.hpp"
 
 namespace pg {
+
+enum class StabilityMethod {
+  kHill,       // Hill's quadratic eigenproblem in the harmonic basis (hill.hpp)
+  kMonodromy,  // eigenvalues of the monodromy matrix (HarmonicBalance::monodromy)
+};
+
+struct StabilityOptions {
+  bool enabled = true;
+  StabilityMethod method = StabilityMethod::kMonodromy;  // see hbm.py: Hill needs larger H
+  double tolerance = 1e-6;     // unstable if max Re(exponent) > tolerance
+  int monodromy_samples = 512; // phases of the monodromy product
+
+  bool IsValid(std::string* error) const;
+};
 
 struct HbmSolution {
   Eigen::VectorXd z;          // [coefficients; lambda]
@@ -45,24 +59,24 @@ struct HbmBranch {
 bool hbm_start(const System& system, const HbmOptions& options, double omega,
                const CorrectorOptions& corrector, Eigen::VectorXd* z, std::string* message);
 
-// Hill stability of the solution z = [x; lambda].
-HillStability hbm_stability(HarmonicBalance& hb, const Eigen::VectorXd& z, double tolerance);
+// Stability of the solution z = [x; lambda] by the chosen method.
+HillStability hbm_stability(HarmonicBalance& hb, const Eigen::VectorXd& z,
+                            const StabilityOptions& stability);
 
-// Postprocessing of a converged z (outputs and, if asked, Hill stability).
-HbmSolution hbm_postprocess(HarmonicBalance& hb, const Eigen::VectorXd& z, bool stability,
-                            double stability_tolerance);
+// Postprocessing of a converged z (outputs and, if enabled, stability).
+HbmSolution hbm_postprocess(HarmonicBalance& hb, const Eigen::VectorXd& z,
+                            const StabilityOptions& stability);
 
 // One point at options.omega (options.parameter is ignored: frequency).
 // guess: [x; Omega] or empty (linear guess).  Never throws for a solver
 // failure: converged = false with Ceres' message.
 HbmSolution hbm_solve(const System& system, HbmOptions options, const CorrectorOptions& corrector,
-                      const Eigen::VectorXd& guess, bool stability,
-                      double stability_tolerance = 1e-6);
+                      const Eigen::VectorXd& guess, const StabilityOptions& stability);
 
 // A branch over options.parameter from lambda_start to lambda_end.
 HbmBranch hbm_continuation(const System& system, const HbmOptions& options,
-                           const ContinuationOptions& continuation, bool stability,
-                           double stability_tolerance = 1e-6,
+                           const ContinuationOptions& continuation,
+                           const StabilityOptions& stability,
                            const ProgressCallback& progress = nullptr);
 
 }  // namespace pg

@@ -27,6 +27,12 @@ struct HillStability {
   Instability kind = Instability::kNone;
 };
 
+// Floquet multipliers as the eigenvalues of a monodromy matrix (the
+// time-domain alternative to Hill's method; same result type, exponents
+// log(mu) / T).
+HillStability monodromy_stability(const Eigen::MatrixXd& monodromy, double period,
+                                  double tolerance = 1e-6);
+
 // delta0..2 are square of size dofs * (2H + 1); period = 2 pi nu / Omega.
 // Throws std::invalid_argument on inconsistent sizes.
 HillStability hill_stability(const Eigen::MatrixXd& delta0, const Eigen::MatrixXd& delta1,

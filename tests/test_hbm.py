@@ -1,0 +1,253 @@
+"""Harmonic balance (pgreport.hbm) against closed forms, finite differences,
+harmonic convergence and time integration.
+
+Until the project's integrator lands, the time-integration reference is
+scipy's DOP853 on ``model.system.rhs`` at tight tolerances, run to steady
+state from the HBM orbit (stable points must stay on it) or from a
+perturbed state.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+import pgreport as pg
+from pgreport import _core
+
+GEAR = dict(zeta=0.05, Fm=0.1, Fa=0.08)
+
+
+def gear_pair(**kw):
+    return pg.GearPairModel(**{**GEAR, **kw})
+
+
+def planetary(e: float = 0.5):
+    """The default set with a smaller error amplitude (e in b_c units): the
+    backlash is active (single-sided impacts at the points used) and stable
+    periodic solutions exist; at e = 2 most of the branch is unstable
+    (MODEL.md section 7), see test_default_planetary_branch_is_mostly_unstable."""
+    p = pg.parameters.sun_hu_2003().replace(e_sp_a=e * 1e-5, e_rp_a=e * 1e-5)
+    return pg.PlanetaryModel(p)
+
+
+def orbit_state(point: pg.hbm.Point, dofs: int, harmonics: int, phi: float = 0.0) -> np.ndarray:
+    """[q; q'] of the HBM solution at response phase phi (nu = 1)."""
+    Q = point.z[:-1].reshape(2 * harmonics + 1, dofs).T
+    k = np.arange(1, harmonics + 1)
+    q = Q[:, 0] + Q[:, 1::2] @ np.cos(k * phi) + Q[:, 2::2] @ np.sin(k * phi)
+    v = point.omega * (-(Q[:, 1::2] @ (k * np.sin(k * phi))) + Q[:, 2::2] @ (k * np.cos(k * phi)))
+    return np.concatenate([q, v])
+
+
+def integrate_periods(model, omega: float, y0: np.ndarray, periods: int, samples: int = 512):
+    """Integrate `periods` excitation periods, then one more sampled period;
+    returns (outputs over the last period: names -> samples, final state)."""
+    T = 2 * np.pi / omega
+    f = lambda t, y: model.system.rhs(t, y, omega)  # noqa: E731
+    y = y0
+    if periods:
+        y = solve_ivp(f, (0, periods * T), y0, method="DOP853", rtol=1e-10, atol=1e-12).y[:, -1]
+    t0 = periods * T
+    tt = t0 + np.linspace(0, T, samples, endpoint=False)
+    s = solve_ivp(f, (t0, t0 + T), y, method="DOP853", rtol=1e-11, atol=1e-12, t_eval=tt,
+                  dense_output=False)
+    n = model.system.dofs
+    ys = np.array([model.system.outputs(s.y[:n, i], omega * tt[i]) for i in range(len(tt))])
+    return {name: ys[:, k] for k, name in enumerate(model.output_names)}, s.y[:, -1], tt
+
+
+def fundamental(signal: np.ndarray, omega: float, tt: np.ndarray) -> float:
+    return abs(2.0 / len(signal) * np.sum(signal * np.exp(-1j * omega * tt)))
+
+
+# --- closed forms ---------------------------------------------------------
+
+@pytest.mark.parametrize("make", [
+    lambda: gear_pair(b=0.0),
+    lambda: pg.PlanetaryModel(pg.parameters.sun_hu_2003().replace(b_sp=0.0, b_rp=0.0, k_sp_a=0.0, k_rp_a=0.0)),
+], ids=["gear_pair", "planetary"])
+def test_linear_case_equals_closed_form_frf(make):
+    """b = 0 and no ripple: HBM is the linear FRF (model.linear_response)."""
+    model = make()
+    for omega in (0.35, 0.97, 1.6):
+        p = pg.hbm.solve(model, omega, harmonics=5)
+        assert p.converged, p.message
+        exact = model.linear_response(omega)
+        for name in model.output_names:
+            a, b = p.coefficients[name][1], p.coefficients[name][2]
+            Y = exact[name]
+            scale = max(1.0, abs(Y))
+            assert abs(a - Y.real) <= 1e-10 * scale and abs(b + Y.imag) <= 1e-10 * scale
+            assert p.amplitude[name] == pytest.approx(abs(Y), abs=1e-10 * scale)
+        assert p.stable
+
+
+def test_jacobian_matches_finite_differences_with_contact_loss():
+    """Analytic dR/dz (coefficients and Omega) against central differences on
+    the planetary model at a point with contact loss and ripple."""
+    model = planetary(2.0)
+    o = _core.HbmOptions()
+    o.harmonics = 4
+    z = np.array(_core.hbm_initial_guess(model.system, o, 0.93))
+    rng = np.random.default_rng(3)
+    z[:-1] += 1.5 * rng.standard_normal(len(z) - 1)  # well into the dead zones
+    r, J = _core.hbm_residual(model.system, o, z)
+    h = 1e-7
+    fd = np.empty_like(J)
+    for c in range(len(z)):
+        zp, zm = z.copy(), z.copy()
+        zp[c] += h
+        zm[c] -= h
+        fd[:, c] = (_core.hbm_residual(model.system, o, zp)[0] - _core.hbm_residual(model.system, o, zm)[0]) / (2 * h)
+    assert np.abs(fd - J).max() <= 1e-6 * np.abs(J).max()
+
+
+# --- convergence in H -----------------------------------------------------
+
+@pytest.mark.parametrize("make, omegas", [
+    (gear_pair, (0.8, 1.3, 0.45)),
+    (lambda: planetary(0.5), (0.938, 1.864)),
+], ids=["gear_pair", "planetary"])
+def test_default_harmonics_are_converged(make, omegas):
+    """Amplitudes change < 0.5 % from the default H to 2H."""
+    model = make()
+    H = 7
+    for omega in omegas:
+        a = pg.hbm.solve(model, omega, harmonics=H, stability=False)
+        b = pg.hbm.solve(model, omega, harmonics=2 * H, stability=False, guess=_pad(a.z, model.system.dofs, H, 2 * H))
+        assert a.converged and b.converged
+        for name in model.output_names:
+            assert a.amplitude[name] == pytest.approx(b.amplitude[name], rel=5e-3, abs=1e-6)
+
+
+def _pad(z: np.ndarray, dofs: int, h_from: int, h_to: int) -> np.ndarray:
+    out = np.zeros(dofs * (2 * h_to + 1) + 1)
+    out[: dofs * (2 * h_from + 1)] = z[:-1]
+    out[-1] = z[-1]
+    return out
+
+
+# --- against time integration --------------------------------------------
+
+@pytest.mark.parametrize("make, omega, name", [
+    (gear_pair, 0.8, "x"),
+    (gear_pair, 1.3, "x"),
+    (lambda: planetary(0.5), 0.938, "X_sd1"),
+    (lambda: planetary(0.5), 1.864, "X_sd1"),
+], ids=["gear_0.8", "gear_1.3", "planetary_0.938", "planetary_1.864"])
+def test_stable_points_match_integration(make, omega, name):
+    """H = 9: fundamental within 1 %, peak-to-peak within 2 %; the backlash is
+    active (contact lost over part of the period); the integration started
+    slightly off the orbit returns to it."""
+    model = make()
+    H = 9
+    p = pg.hbm.solve(model, omega, harmonics=H)
+    assert p.converged and p.stable, p.message
+    assert "single" in p.regime.values()
+    y0 = orbit_state(p, model.system.dofs, H) * 1.01
+    ys, _, tt = integrate_periods(model, omega, y0, periods=150)
+    assert fundamental(ys[name], omega, tt) == pytest.approx(p.amplitude[name], rel=1e-2)
+    assert np.ptp(ys[name]) == pytest.approx(p.peak_to_peak[name], rel=2e-2)
+
+
+def test_unstable_point_is_left_by_integration():
+    """The middle branch of the gear pair's dual-valued region is unstable
+    (a saddle): started on it, the integration leaves it for a stable
+    branch."""
+    model = gear_pair()
+    branch = pg.hbm.continuation(model, (0.2, 2.0), harmonics=9)
+    idx = [i for i in range(len(branch)) if not branch.stable[i] and 0.52 < branch.omega[i] < 0.6
+           and branch.instability[i] == "fold"]
+    assert idx, "no unstable point found"
+    i = idx[len(idx) // 2]
+    omega = float(branch.omega[i])
+    p = pg.hbm.solve(model, omega, harmonics=9, guess=branch.z[i])
+    assert p.converged and not p.stable
+    assert abs(p.floquet_multipliers).max() > 1.0
+    ys, _, tt = integrate_periods(model, omega, orbit_state(p, 1, 9), periods=200)
+    a = fundamental(ys["x"], omega, tt)
+    assert abs(a - p.amplitude["x"]) > 0.1 * p.amplitude["x"]
+
+
+# --- branch, folds, API ---------------------------------------------------
+
+def test_gear_pair_branch_has_jumps_matching_integration():
+    """The softening resonance: jump-up fold of the lower branch near 0.62
+    (sweep up) with a stable upper branch after it; the integrator just
+    below the fold stays low, just above it ends on the upper branch."""
+    model = gear_pair()
+    b = pg.hbm.continuation(model, (0.2, 2.0), harmonics=7)
+    assert b.stop_reason == "range end" and b.omega[-1] == pytest.approx(2.0)
+    assert b.omega.shape == b.stable.shape == b.amplitude["x"].shape == b.regime["mesh"].shape
+    assert b.counters["points"] == len(b) and b.timings["wall"] > 0
+    up = [f for f in b.folds if f.sweep == "up" and 0.55 < f.omega < 0.7]
+    assert len(up) == 1
+    f = up[0]
+    assert f.kind == "jump-up" and f.amplitude_after > 2 * f.amplitude_before
+    lower = pg.hbm.solve(model, f.omega - 0.01, harmonics=7)
+    ys, _, tt = integrate_periods(model, f.omega - 0.01, orbit_state(lower, 1, 7), periods=100)
+    assert fundamental(ys["x"], f.omega - 0.01, tt) == pytest.approx(lower.amplitude["x"], rel=1e-2)
+    ys, _, tt = integrate_periods(model, f.omega + 0.01, orbit_state(lower, 1, 7), periods=300)
+    assert fundamental(ys["x"], f.omega + 0.01, tt) > 2 * f.amplitude_before
+
+
+def test_fold_is_a_turning_point():
+    model = gear_pair()
+    b = pg.hbm.continuation(model, (0.5, 0.7), harmonics=7)
+    located = [f for f in b.folds if f.located]
+    assert located
+    f = located[0]
+    # No branch point beyond the fold's frequency in the neighbourhood.
+    near = np.abs(b.amplitude["x"] - f.amplitude_before) < 0.02
+    assert np.all(b.omega[near] <= f.omega + 1e-9)
+
+
+def test_excitation_continuation_uses_the_same_code():
+    model = gear_pair()
+    b = pg.hbm.continuation_in_excitation(model, 0.8, (0.0, 1.0), harmonics=7)
+    assert b.stop_reason == "range end"
+    assert b.excitation_scale[-1] == pytest.approx(1.0)
+    full = pg.hbm.solve(model, 0.8, harmonics=7)
+    assert b.amplitude["x"][-1] == pytest.approx(full.amplitude["x"], rel=1e-6)
+    assert b.amplitude["x"][0] == pytest.approx(0.0, abs=1e-9)
+
+
+def test_settings_are_frozen_and_validated():
+    s = pg.hbm.ContinuationSettings()
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        s.max_step = 1.0  # type: ignore[misc]
+    with pytest.raises(ValueError, match="min_step"):
+        pg.hbm.continuation(gear_pair(), settings=pg.hbm.ContinuationSettings(min_step=0.0))
+    with pytest.raises(ValueError, match="dense_solver"):
+        pg.hbm.CorrectorSettings(dense_solver="lu")
+    with pytest.raises(ValueError, match="harmonics"):
+        pg.hbm.solve(gear_pair(), 1.0, harmonics=0)
+    with pytest.raises(ValueError, match="samples"):
+        pg.hbm.solve(gear_pair(), 1.0, harmonics=7, samples=8)
+
+
+def test_failure_is_reported_with_ceres_message():
+    p = pg.hbm.solve(gear_pair(), 0.8, harmonics=7, corrector=pg.hbm.CorrectorSettings(max_iterations=1),
+                     guess=np.r_[np.zeros(15), 0.8])
+    assert not p.converged and not p.stable
+    assert "Ceres" in p.message
+
+
+def test_progress_callback_can_stop():
+    calls = []
+    b = pg.hbm.continuation(gear_pair(), (0.2, 2.0), progress=lambda n, lam, ds: calls.append(lam) or n < 5)
+    assert b.stop_reason == "stopped by callback" and len(calls) == 5
+
+
+def test_impact_regimes():
+    """MODEL.md section 7: no impact in full contact, single-sided when the
+    dead zone is entered, double-sided on back collisions."""
+    model = gear_pair()
+    assert pg.hbm.solve(model, 0.2).regime["mesh"] == "none"
+    assert pg.hbm.solve(model, 0.8).regime["mesh"] == "single"
+    big = pg.hbm.solve(gear_pair(Fa=0.3), 0.5)
+    assert big.converged and big.regime["mesh"] == "double"
