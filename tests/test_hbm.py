@@ -110,7 +110,7 @@ def test_jacobian_matches_finite_differences_with_contact_loss():
 
 @pytest.mark.parametrize("make, omegas", [
     (gear_pair, (0.8, 1.3, 0.45)),
-    (lambda: planetary(0.5), (0.938, 1.864)),
+    (lambda: planetary(0.5), (1.4941, 1.0738, 0.938)),
 ], ids=["gear_pair", "planetary"])
 def test_default_harmonics_are_converged(make, omegas):
     """Amplitudes change < 0.5 % from the default H to 2H."""
@@ -136,9 +136,9 @@ def _pad(z: np.ndarray, dofs: int, h_from: int, h_to: int) -> np.ndarray:
 @pytest.mark.parametrize("make, omega, name", [
     (gear_pair, 0.8, "x"),
     (gear_pair, 1.3, "x"),
-    (lambda: planetary(0.5), 0.938, "X_sd1"),
-    (lambda: planetary(0.5), 1.864, "X_sd1"),
-], ids=["gear_0.8", "gear_1.3", "planetary_0.938", "planetary_1.864"])
+    (lambda: planetary(0.5), 1.4941, "X_sd1"),
+    (lambda: planetary(0.5), 1.0738, "X_sd1"),
+], ids=["gear_0.8", "gear_1.3", "planetary_1.494", "planetary_1.074"])
 def test_stable_points_match_integration(make, omega, name):
     """H = 9: fundamental within 1 %, peak-to-peak within 2 %; the backlash is
     active (contact lost over part of the period); the integration started
@@ -198,9 +198,9 @@ def test_gear_pair_branch_has_jumps_matching_integration():
 def test_fold_is_a_turning_point():
     model = gear_pair()
     b = pg.hbm.continuation(model, (0.5, 0.7), harmonics=7)
-    located = [f for f in b.folds if f.located]
-    assert located
-    f = located[0]
+    assert b.folds
+    f = b.folds[0]
+    assert f.sweep == "up" and f.omega == pytest.approx(0.619, abs=2e-3)
     # No branch point beyond the fold's frequency in the neighbourhood.
     near = np.abs(b.amplitude["x"] - f.amplitude_before) < 0.02
     assert np.all(b.omega[near] <= f.omega + 1e-9)

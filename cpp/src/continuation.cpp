@@ -216,6 +216,11 @@ ContinuationResult continue_branch(ParametricResidual& residual, const Eigen::Ve
     out.steps.push_back(step);
   };
   record(z, t, c, 0.0);
+  if (progress && !progress({1, z[n], 0.0})) {
+    out.stop = StopReason::kCallback;
+    out.seconds = seconds_since(t0);
+    return out;
+  }
 
   double ds = o.initial_step;
   int turn_refusals = 0;
