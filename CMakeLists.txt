@@ -29,9 +29,11 @@ add_library(pg_core STATIC
   cpp/src/ceres_check.cpp
   cpp/src/continuation.cpp
   cpp/src/corrector.cpp
+  cpp/src/describing_function.cpp
   cpp/src/fourier_series.cpp
   cpp/src/gear_pair.cpp
   cpp/src/hbm.cpp
+  cpp/src/hbm_bench.cpp
   cpp/src/hbm_branch.cpp
   cpp/src/hill.cpp
   cpp/src/linear_analysis.cpp

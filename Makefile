@@ -48,7 +48,7 @@ test-py: setup
 	$(VENV)/bin/pytest
 
 bench: setup
-	@echo "no benchmarks yet"
+	$(PY) benchmarks/bench_hbm.py
 
 clean:
 	rm -rf build $(VENV)

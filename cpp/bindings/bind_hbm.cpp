@@ -30,6 +30,10 @@ void register_hbm(py::module_& m) {
       .value("qr", DenseSolver::kQr)
       .value("normal_cholesky", DenseSolver::kNormalCholesky);
 
+  py::enum_<ForceModel>(m, "ForceModel")
+      .value("aft", ForceModel::kAft)
+      .value("describing_function", ForceModel::kDescribingFunction);
+
   py::class_<HbmOptions>(m, "HbmOptions")
       .def(py::init<>())
       .def_readwrite("harmonics", &HbmOptions::harmonics)
@@ -39,6 +43,7 @@ void register_hbm(py::module_& m) {
       .def_readwrite("excitation_scale", &HbmOptions::excitation_scale)
       .def_readwrite("output_samples", &HbmOptions::output_samples)
       .def_readwrite("parameter", &HbmOptions::parameter)
+      .def_readwrite("force_model", &HbmOptions::force_model)
       .def("validate", [](const HbmOptions& o) {
         std::string e;
         return o.IsValid(&e) ? std::string() : e;
@@ -167,6 +172,14 @@ void register_hbm(py::module_& m) {
       },
       py::arg("system"), py::arg("options"), py::arg("continuation"), py::arg("stability"),
       py::arg("progress") = nullptr);
+
+  py::class_<KernelTimings>(m, "KernelTimings")
+      .def_readonly("residual", &KernelTimings::residual)
+      .def_readonly("residual_and_jacobian", &KernelTimings::residual_and_jacobian)
+      .def_readonly("dense_lu", &KernelTimings::dense_lu)
+      .def_readonly("size", &KernelTimings::size);
+  m.def("hbm_time_kernels", &time_kernels, py::arg("system"), py::arg("options"), py::arg("z"),
+        py::arg("repeats") = 100);
 
   // Residual and Jacobian at z (tests, benchmarks).
   m.def(

@@ -7,6 +7,7 @@
 
 #include <Eigen/Dense>
 
+#include "pg/describing_function.hpp"
 #include "pg/linear_analysis.hpp"
 
 namespace pg {
@@ -63,6 +64,8 @@ bool HbmOptions::IsValid(std::string* error) const {
   if (!std::isfinite(omega) || omega <= 0.0) return fail("omega must be finite and > 0");
   if (!std::isfinite(excitation_scale)) return fail("excitation_scale must be finite");
   if (output_samples < 8) return fail("output_samples must be >= 8");
+  if (force_model == ForceModel::kDescribingFunction && (harmonics != 1 || subharmonic != 1))
+    return fail("the describing-function force model needs harmonics = 1 and subharmonic = 1");
   return true;
 }
 
@@ -147,8 +150,20 @@ bool HarmonicBalance::Evaluate(const double* z, double* r, double* jac) {
   const Eigen::MatrixXd& G = system_.directions();
   const Eigen::VectorXd& b = system_.half_gaps();
 
-  // AFT: coefficients -> samples of delta_j -> k_j f_j(delta_j) -> Galerkin.
   modal_.noalias() = Q.transpose() * G;
+  if (options_.force_model == ForceModel::kDescribingFunction) {
+    describing_forces(eps, jac != nullptr);
+    R.noalias() = G * fcoef_.transpose();
+    R -= force_mean_;
+    R -= eps * force_coeffs_;
+    R -= (eps * omega) * damping_excitation_;
+    if (!jac) {
+      add_linear_part(omega, z, r, nullptr, nullptr);
+      return true;
+    }
+    return finish_jacobian(z, r, jac, omega, eps, true);
+  }
+  // AFT: coefficients -> samples of delta_j -> k_j f_j(delta_j) -> Galerkin.
   delta_.noalias() = basis_.synthesis().transpose() * modal_;
   delta_ -= eps * excitation_samples_;
   for (int j = 0; j < elements_; ++j) {
@@ -174,6 +189,13 @@ bool HarmonicBalance::Evaluate(const double* z, double* r, double* jac) {
     basis_.multiplication_matrix(slope_.col(j), sums_, mult_);
     mult_all_.row(j) = Eigen::Map<const Eigen::RowVectorXd>(mult_.data(), nc * nc);
   }
+  return finish_jacobian(z, r, jac, omega, eps, false);
+}
+
+bool HarmonicBalance::finish_jacobian(const double* z, double* r, double* jac, double omega,
+                                      double eps, bool describing) {
+  const int n = dofs_, nc = nc_, nx = n * nc;
+  const Eigen::MatrixXd& G = system_.directions();
   blocks_.noalias() = outer_ * mult_all_;
   Strided J(jac, nx, nx, Eigen::OuterStride<>(nx + 1));
   for (int c = 0; c < nc; ++c) {
@@ -189,14 +211,60 @@ bool HarmonicBalance::Evaluate(const double* z, double* r, double* jac) {
   } else {
     add_linear_part(omega, z, r, jac, nullptr);
     // d/deps of k_j f_j(g^T q - eps e_j) = -k_j f_j' e_j.
-    delta_ = slope_.cwiseProduct(excitation_samples_);
-    fcoef_.noalias() = basis_.analysis().transpose() * delta_;
+    if (describing) {
+      // dS_j/d delta_j (column-major in mult_all_.row(j)) times e_j.
+      for (int j = 0; j < elements_; ++j) {
+        for (int rr = 0; rr < nc; ++rr) {
+          double acc = 0.0;
+          for (int c = 0; c < nc; ++c) acc += mult_all_(j, rr + c * nc) * excitation_coeffs_(j, c);
+          fcoef_(rr, j) = acc;
+        }
+      }
+    } else {
+      delta_ = slope_.cwiseProduct(excitation_samples_);
+      fcoef_.noalias() = basis_.analysis().transpose() * delta_;
+    }
     dlam_.noalias() = -G * fcoef_.transpose();
     dlam_ -= omega * damping_excitation_;
     dlam_ -= force_coeffs_;
   }
   for (int i = 0; i < nx; ++i) jac[i * (nx + 1) + nx] = dlam_.data()[i];
   return true;
+}
+
+void HarmonicBalance::describing_forces(double eps, bool jacobian) {
+  // delta_j = d0 + d1 cos + d2 sin; f = F_m + N_a (d1 cos + d2 sin) (Eq. 19c,
+  // 20); k = k_m + k_c cos + k_s sin; mean and fundamental of k f (Eq. 23).
+  for (int j = 0; j < elements_; ++j) {
+    const Element& e = system_.element(j);
+    const double d0 = modal_(0, j) - eps * excitation_coeffs_(j, 0);
+    const double d1 = modal_(1, j) - eps * excitation_coeffs_(j, 1);
+    const double d2 = modal_(2, j) - eps * excitation_coeffs_(j, 2);
+    const double km = e.stiffness.mean;
+    const double kc = e.stiffness.harmonics() > 0 ? e.stiffness.cos_coeffs[0] : 0.0;
+    const double ks = e.stiffness.harmonics() > 0 ? e.stiffness.sin_coeffs[0] : 0.0;
+    const double qa = std::hypot(d1, d2);
+    const DeadZoneHarmonics h = dead_zone_describing(d0, qa, e.half_gap);
+    const double na = qa > 1e-300 ? h.first / qa : h.dfirst_dqa;
+    const double f1 = na * d1, f2 = na * d2;
+    fcoef_(0, j) = km * h.mean + 0.5 * (kc * f1 + ks * f2);
+    fcoef_(1, j) = km * f1 + kc * h.mean;
+    fcoef_(2, j) = km * f2 + ks * h.mean;
+    if (!jacobian) continue;
+    // d(N_a d)/d d = N_a I + (A_q - N_a) u u^T, d(N_a d)/d d0 = A_m u,
+    // dF_m/d d = F_q u, u = d / q_a.
+    const double u1 = qa > 1e-300 ? d1 / qa : 0.0, u2 = qa > 1e-300 ? d2 / qa : 0.0;
+    const double c = h.dfirst_dqa - na;
+    Eigen::Matrix3d df;  // rows: F_m, f1, f2; cols: d0, d1, d2
+    df << h.dmean_dqm, h.dmean_dqa * u1, h.dmean_dqa * u2,
+        h.dfirst_dqm * u1, na + c * u1 * u1, c * u1 * u2,
+        h.dfirst_dqm * u2, c * u1 * u2, na + c * u2 * u2;
+    Eigen::Matrix3d ds;
+    ds.row(0) = km * df.row(0) + 0.5 * (kc * df.row(1) + ks * df.row(2));
+    ds.row(1) = km * df.row(1) + kc * df.row(0);
+    ds.row(2) = km * df.row(2) + ks * df.row(0);
+    mult_all_.row(j) = Eigen::Map<const Eigen::RowVectorXd>(ds.data(), 9);
+  }
 }
 
 void HarmonicBalance::add_linear_part(double omega, const double* x, double* r,

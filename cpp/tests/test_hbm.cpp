@@ -7,6 +7,7 @@
 #include "pg/aft.hpp"
 #include "pg/continuation.hpp"
 #include "pg/corrector.hpp"
+#include "pg/describing_function.hpp"
 #include "pg/gear_pair.hpp"
 #include "pg/hbm.hpp"
 #include "pg/hbm_branch.hpp"
@@ -161,6 +162,53 @@ TEST(HbmContinuation, GearPairSofteningBranchHasFoldsAndUnstablePart) {
   int unstable = 0;
   for (const HbmSolution& p : b.points) unstable += p.stability.stable ? 0 : 1;
   EXPECT_GT(unstable, 0);
+}
+
+}  // namespace
+}  // namespace pg
+
+namespace pg {
+namespace {
+
+TEST(DescribingFunction, MatchesQuadratureAndItsDerivatives) {
+  const double b = 0.7;
+  for (double qm : {-1.5, -0.3, 0.2, 0.9, 2.5}) {
+    for (double qa : {0.1, 0.6, 1.4, 3.0}) {
+      const DeadZoneHarmonics d = dead_zone_describing(qm, qa, b);
+      const int N = 200000;
+      double mean = 0.0, first = 0.0;
+      for (int k = 0; k < N; ++k) {
+        const double psi = 2.0 * M_PI * (k + 0.5) / N;
+        const double f = dead_zone(qm + qa * std::cos(psi), b);
+        mean += f / N;
+        first += 2.0 * f * std::cos(psi) / N;
+      }
+      EXPECT_NEAR(d.mean, mean, 1e-8);
+      EXPECT_NEAR(d.first, first, 1e-8);
+      const double h = 1e-6;
+      const DeadZoneHarmonics p = dead_zone_describing(qm + h, qa, b), m = dead_zone_describing(qm - h, qa, b);
+      const DeadZoneHarmonics pa = dead_zone_describing(qm, qa + h, b), ma = dead_zone_describing(qm, qa - h, b);
+      EXPECT_NEAR(d.dmean_dqm, (p.mean - m.mean) / (2 * h), 1e-6);
+      EXPECT_NEAR(d.dfirst_dqm, (p.first - m.first) / (2 * h), 1e-6);
+      EXPECT_NEAR(d.dmean_dqa, (pa.mean - ma.mean) / (2 * h), 1e-6);
+      EXPECT_NEAR(d.dfirst_dqa, (pa.first - ma.first) / (2 * h), 1e-6);
+    }
+  }
+}
+
+TEST(HarmonicBalance, DescribingFunctionJacobianMatchesFiniteDifferences) {
+  const System s = two_dof_system(0.3);
+  for (HbmParameter p : {HbmParameter::kFrequency, HbmParameter::kExcitationScale}) {
+    HbmOptions o;
+    o.harmonics = 1;
+    o.parameter = p;
+    o.force_model = ForceModel::kDescribingFunction;
+    HarmonicBalance hb(s, o);
+    Eigen::VectorXd z = hb.initial_guess(p == HbmParameter::kFrequency ? 0.9 : 1.3);
+    z[2] += 0.7;
+    z[4] -= 0.4;
+    expect_jacobian_matches(hb, z);
+  }
 }
 
 }  // namespace

@@ -34,6 +34,16 @@ enum class HbmParameter {
   kExcitationScale,
 };
 
+// How the element forces k_j f_j(delta_j) are projected on the harmonics.
+enum class ForceModel {
+  kAft,                 // AFT with N samples (any H, any stiffness series)
+  // The paper's method (Sun & Hu 2003, Eq. 20-23): H = 1, dead-zone mean and
+  // fundamental from the analytic describing functions, stiffness ripple
+  // (first harmonic) times those two terms, the second harmonic of f
+  // dropped as in Eq. 23.
+  kDescribingFunction,
+};
+
 struct HbmOptions {
   int harmonics = 7;         // H >= 1
   int samples = 0;           // N; 0: default_samples(H, nu * max harmonic)
@@ -42,6 +52,7 @@ struct HbmOptions {
   double excitation_scale = 1.0;  // epsilon when it is not the parameter
   int output_samples = 512;  // samples for peak-to-peak / regimes
   HbmParameter parameter = HbmParameter::kFrequency;
+  ForceModel force_model = ForceModel::kAft;
 
   bool IsValid(std::string* error) const;
 };
@@ -104,6 +115,15 @@ class HarmonicBalance final : public ParametricResidual {
  private:
   // Frequency-domain part: K, C_total, M per harmonic (exact), into r, the
   // x-block of the row-major Jacobian (if jac) and dR/dOmega (if dr_domega).
+  // Element forces by the describing functions (ForceModel 2): writes
+  // fcoef_ (nc x m) and, with jacobians, mult_all_ (dS_j/d delta_j) and
+  // the excitation-scale derivative into delta_'s first column block.
+  void describing_forces(double eps, bool jacobian);
+  // Shared tail of Evaluate: element-force blocks (mult_all_) into the
+  // Jacobian, the linear part, dR/dlambda.
+  bool finish_jacobian(const double* z, double* r, double* jac, double omega, double eps,
+                       bool describing);
+
   void add_linear_part(double omega, const double* x, double* r, double* jac,
                        Eigen::MatrixXd* dr_domega);
 

@@ -80,3 +80,20 @@ HbmBranch hbm_continuation(const System& system, const HbmOptions& options,
                            const ProgressCallback& progress = nullptr);
 
 }  // namespace pg
+
+namespace pg {
+
+// Costs of the corrector's building blocks at z (benchmarks/bench_hbm.py):
+// seconds per residual-only evaluation (AFT), per residual + Jacobian
+// evaluation, and per dense LU factorisation + solve of the (n+1) square
+// augmented matrix.
+struct KernelTimings {
+  double residual = 0.0;
+  double residual_and_jacobian = 0.0;
+  double dense_lu = 0.0;
+  int size = 0;  // n + 1
+};
+KernelTimings time_kernels(const System& system, const HbmOptions& options,
+                           const Eigen::VectorXd& z, int repeats);
+
+}  // namespace pg

@@ -1,0 +1,92 @@
+"""HBM speed benchmarks (issue 4), run by `make bench`.
+
+1. The planetary model (defaults, e = 2, Omega 0.2..2.0, H = 7): wall time,
+   points, Newton (corrector) iterations, folds, stop reason; the ratio to a
+   brute-force integrator sweep with the same number of points (estimated
+   from a few timed steady-state integrations: scipy DOP853 on the compiled
+   rhs, until the project's integrator lands).
+2. Time per corrector iteration vs one dense LU + one AFT residual of the
+   same size (measured in C++).
+3. Scaling: time per continuation point for H = 1, 3, 7, 15, 31 and
+   n = 3, 4, 5 planets.
+"""
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+import pgreport as pg
+from pgreport import _core
+
+
+def branch_benchmark(model, H: int = 7):
+    b = pg.hbm.continuation(model, (0.2, 2.0), harmonics=H)
+    c, t = b.counters, b.timings
+    print(f"planetary e=2 defaults, Omega 0.2..2.0, H={H}, N={b.samples}:")
+    print(f"  wall {t['wall']:.2f} s (continuation {t['continuation']:.2f} s, corrector {t['corrector']:.2f} s, "
+          f"stability {t['stability']:.2f} s, outputs {t['outputs']:.2f} s)")
+    print(f"  points {c['points']}, rejected steps {c['rejected_steps']}, corrector solves {c['corrector_solves']}, "
+          f"Newton iterations {c['corrector_iterations']}, Jacobians {c['jacobian_evaluations']}")
+    print(f"  stop: {b.stop_reason} ({b.message}); folds {len(b.folds)}; stable fraction {b.stable.mean():.3f}")
+    return b
+
+
+def integrator_estimate(model, omegas, periods: int = 300):
+    """Seconds per steady-state point of a brute-force sweep (transient of
+    `periods` excitation periods + one sampled period)."""
+    times = []
+    y0 = np.zeros(2 * model.system.dofs)
+    for om in omegas:
+        T = 2 * np.pi / om
+        f = lambda t, y: model.system.rhs(t, y, om)  # noqa: E731
+        t0 = time.perf_counter()
+        solve_ivp(f, (0, (periods + 1) * T), y0, method="DOP853", rtol=1e-8, atol=1e-10)
+        times.append(time.perf_counter() - t0)
+    return float(np.mean(times))
+
+
+def kernel_ratio(model, b, H: int = 7):
+    o = _core.HbmOptions()
+    o.harmonics = H
+    z = b.z[len(b) // 2]
+    k = _core.hbm_time_kernels(model.system, o, z, 200)
+    per_iter = b.timings["corrector"] / max(1, b.counters["corrector_iterations"])
+    ref = k.dense_lu + k.residual
+    print(f"corrector iteration vs LU + AFT (size {k.size}):")
+    print(f"  per corrector iteration {per_iter * 1e6:.1f} us; dense LU {k.dense_lu * 1e6:.1f} us, "
+          f"AFT residual {k.residual * 1e6:.1f} us, residual+Jacobian {k.residual_and_jacobian * 1e6:.1f} us")
+    print(f"  ratio per-iteration / (LU + AFT) = {per_iter / ref:.2f} (target <= 3)")
+
+
+def scaling_table(harmonics=(1, 3, 7, 15, 31), planets=(3, 4, 5), omega_range=(1.0, 1.2)):
+    print(f"time per continuation point [ms] (Omega {omega_range[0]}..{omega_range[1]}, stability on):")
+    print("   H | " + " | ".join(f"n={n:d}" for n in planets))
+    for H in harmonics:
+        row = []
+        for n in planets:
+            m = pg.PlanetaryModel(pg.parameters.sun_hu_2003().replace(n=n))
+            b = pg.hbm.continuation(m, omega_range, harmonics=H)
+            row.append(f"{1e3 * b.timings['wall'] / max(1, len(b)):7.2f} ({len(b):3d} pts)")
+        print(f"  {H:2d} | " + " | ".join(row))
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--quick", action="store_true", help="skip the scaling table")
+    args = ap.parse_args()
+    model = pg.PlanetaryModel()
+    b = branch_benchmark(model)
+    per_point = integrator_estimate(model, [0.5, 1.0, 1.5])
+    sweep = per_point * len(b)
+    print(f"integrator sweep estimate: {per_point:.2f} s per point x {len(b)} points = {sweep:.0f} s; "
+          f"HBM speed-up {sweep / b.timings['wall']:.0f}x (target >= 100x)")
+    kernel_ratio(model, b)
+    if not args.quick:
+        scaling_table()
+
+
+if __name__ == "__main__":
+    main()
