@@ -190,10 +190,16 @@ class Branch:
         return len(self.omega)
 
 
+FORCE_MODELS = ("aft", "describing_function")
+
+
 def _options(model, harmonics: int, samples: int, subharmonic: int, output_samples: int,
-             omega: float, excitation_scale: float, parameter: str) -> _core.HbmOptions:
+             omega: float, excitation_scale: float, parameter: str,
+             force_model: str = "aft") -> _core.HbmOptions:
     _check(isinstance(harmonics, int) and harmonics >= 1, "harmonics", "must be an integer >= 1")
+    _check(force_model in FORCE_MODELS, "force_model", f"must be one of {FORCE_MODELS} (got {force_model!r})")
     o = _core.HbmOptions()
+    o.force_model = getattr(_core.ForceModel, force_model)
     o.harmonics, o.samples, o.subharmonic = harmonics, samples, subharmonic
     o.output_samples, o.omega, o.excitation_scale = output_samples, float(omega), float(excitation_scale)
     o.parameter = getattr(_core.HbmParameter, parameter)
@@ -228,11 +234,16 @@ def _point(model, s) -> Point:
 def solve(model, omega: float, harmonics: int = 7, *, samples: int = 0, subharmonic: int = 1,
           excitation_scale: float = 1.0, output_samples: int = 512, stability: bool = True,
           guess: np.ndarray | None = None, corrector: CorrectorSettings = CorrectorSettings(),
-          stability_settings: StabilitySettings = StabilitySettings()) -> Point:
+          stability_settings: StabilitySettings = StabilitySettings(),
+          force_model: str = "aft") -> Point:
     """One periodic solution at frequency ``omega`` (the corrector from the
     linear guess, else an excitation homotopy).  A failure is returned as
-    ``converged=False`` with Ceres' message, never silently."""
-    o = _options(model, harmonics, samples, subharmonic, output_samples, omega, excitation_scale, "frequency")
+    ``converged=False`` with Ceres' message, never silently.
+
+    ``force_model="describing_function"`` is the paper's method (H = 1,
+    analytic describing functions of Eq. 20)."""
+    o = _options(model, harmonics, samples, subharmonic, output_samples, omega, excitation_scale,
+                 "frequency", force_model)
     g = np.zeros(0) if guess is None else np.asarray(guess, dtype=float)
     s = _core.hbm_solve(model.system, o, corrector.to_core(), g, stability_settings.to_core(stability))
     return _point(model, s)
@@ -244,12 +255,15 @@ def continuation(model, omega_range: tuple[float, float] = (0.2, 2.0), harmonics
                  settings: ContinuationSettings = ContinuationSettings(),
                  corrector: CorrectorSettings = CorrectorSettings(),
                  stability_settings: StabilitySettings = StabilitySettings(),
+                 force_model: str = "aft",
                  progress: ProgressCallback | None = None) -> Branch:
     """The branch of periodic solutions over Omega in ``omega_range``,
-    through its folds, with stability, regimes and jump frequencies."""
+    through its folds, with stability, regimes and jump frequencies
+    (``force_model`` as in :func:`solve`)."""
     lo, hi = (float(v) for v in omega_range)
     _check(lo > 0 and hi > 0 and lo != hi, "omega_range", "needs two different positive frequencies")
-    o = _options(model, harmonics, samples, subharmonic, output_samples, lo, excitation_scale, "frequency")
+    o = _options(model, harmonics, samples, subharmonic, output_samples, lo, excitation_scale,
+                 "frequency", force_model)
     return _run(model, o, settings.to_core(lo, hi, corrector), stability_settings.to_core(stability),
                 output, progress)
 

@@ -251,3 +251,27 @@ def test_impact_regimes():
     assert pg.hbm.solve(model, 0.8).regime["mesh"] == "single"
     big = pg.hbm.solve(gear_pair(Fa=0.3), 0.5)
     assert big.converged and big.regime["mesh"] == "double"
+
+
+# --- the paper's method ---------------------------------------------------
+
+def test_single_harmonic_aft_converges_to_describing_functions():
+    """H = 1: AFT with N samples equals the analytic describing-function
+    solution (paper Eq. 20) to the AFT quadrature error, which shrinks with
+    N (about N^-2: the dead zone's kinks)."""
+    model = gear_pair()
+    df = pg.hbm.solve(model, 0.8, harmonics=1, force_model="describing_function")
+    assert df.converged and df.regime["mesh"] == "single"
+    errors = []
+    for N in (16, 64, 256, 1024):
+        a = pg.hbm.solve(model, 0.8, harmonics=1, samples=N, guess=df.z)
+        assert a.converged
+        errors.append(np.abs(a.z - df.z).max())
+    assert errors[-1] < 1e-5
+    assert all(e1 < e0 / 4 for e0, e1 in zip(errors, errors[1:]))
+
+
+def test_describing_function_continuation_of_the_paper():
+    """The paper's single-harmonic branch over Omega, with its jumps."""
+    b = pg.hbm.continuation(gear_pair(), (0.2, 2.0), harmonics=1, force_model="describing_function")
+    assert b.stop_reason == "range end" and len(b.folds) >= 2
