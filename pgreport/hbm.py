@@ -29,10 +29,12 @@ __all__ = [
     "ContinuationSettings",
     "CorrectorSettings",
     "Fold",
+    "ParametricChart",
     "Point",
     "StabilitySettings",
     "continuation",
     "continuation_in_excitation",
+    "parametric_instability",
     "solve",
 ]
 
@@ -374,3 +376,41 @@ def _folds(model, raw, param: np.ndarray, amp: np.ndarray, stable: np.ndarray, o
                         amplitudes=dict(zip(names, np.asarray(f.amplitude).tolist())),
                         located=bool(f.converged), parameter=lam))
     return out
+
+
+@dataclass(frozen=True)
+class ParametricChart:
+    """Parametric instability of the all-in-contact linear time-varying
+    system (stiffness ripple alone, no backlash): where no stable
+    T-periodic solution exists (largest |Floquet multiplier| > 1)."""
+
+    omega: np.ndarray       # (n_omega,)
+    khat: np.ndarray        # (n_khat,)
+    multiplier: np.ndarray  # (n_khat, n_omega): largest |mu|
+    unstable: np.ndarray    # multiplier > 1
+
+
+def _with_khat(model, khat: float):
+    from .models import GearPairModel, PlanetaryModel
+    if isinstance(model, GearPairModel):
+        return GearPairModel(zeta=model.zeta, Fm=model.Fm, Fa=model.Fa, b=model.b, khat=khat)
+    if isinstance(model, PlanetaryModel):
+        p = model.params
+        return PlanetaryModel(p.replace(k_sp_a=khat * p.k_sp_m, k_rp_a=khat * p.k_rp_m))
+    raise TypeError(f"parametric_instability needs a GearPairModel or PlanetaryModel (got {type(model).__name__})")
+
+
+def parametric_instability(model, omega, khat, samples: int = 512) -> ParametricChart:
+    """The Omega x khat chart (Lin & Parker's parametric instability): for
+    each stiffness ratio khat (every mesh, k_a = khat k_m) and frequency
+    Omega, the largest Floquet multiplier of M p'' + C p' + K(t) p = 0."""
+    om = np.atleast_1d(np.asarray(omega, dtype=float))
+    kh = np.atleast_1d(np.asarray(khat, dtype=float))
+    _check(np.all(om > 0), "omega", "must be > 0")
+    _check(np.all((kh >= 0) & (kh < 1)), "khat", "must be in [0, 1)")
+    mult = np.empty((len(kh), len(om)))
+    for i, k in enumerate(kh):
+        system = _with_khat(model, float(k)).system
+        for j, w in enumerate(om):
+            mult[i, j] = _core.parametric_multiplier(system, float(w), samples)
+    return ParametricChart(omega=om, khat=kh, multiplier=mult, unstable=mult > 1.0)

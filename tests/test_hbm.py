@@ -275,3 +275,31 @@ def test_describing_function_continuation_of_the_paper():
     """The paper's single-harmonic branch over Omega, with its jumps."""
     b = pg.hbm.continuation(gear_pair(), (0.2, 2.0), harmonics=1, force_model="describing_function")
     assert b.stop_reason == "range end" and len(b.folds) >= 2
+
+
+# --- parametric instability -----------------------------------------------
+
+def _mathieu_multiplier(zeta: float, khat: float, omega: float) -> float:
+    """Reference: monodromy of x'' + 2 zeta x' + (1 + khat cos Omega t) x = 0
+    by DOP853."""
+    T = 2 * np.pi / omega
+    f = lambda t, y: [y[1], -2 * zeta * y[1] - (1 + khat * np.cos(omega * t)) * y[0]]  # noqa: E731
+    cols = [solve_ivp(f, (0, T), e, method="DOP853", rtol=1e-12, atol=1e-13).y[:, -1] for e in ([1, 0], [0, 1])]
+    return float(np.abs(np.linalg.eigvals(np.array(cols).T)).max())
+
+
+def test_parametric_chart_of_the_gear_pair_is_the_damped_mathieu_chart():
+    """Principal parametric resonance near Omega = 2 opens above
+    khat ~ 4 zeta; elsewhere the multipliers are inside the unit circle."""
+    model = gear_pair()
+    chart = pg.hbm.parametric_instability(model, [1.3, 2.0], [0.1, 0.4])
+    assert chart.unstable.tolist() == [[False, False], [False, True]]
+    for i, k in enumerate(chart.khat):
+        for j, w in enumerate(chart.omega):
+            assert chart.multiplier[i, j] == pytest.approx(_mathieu_multiplier(0.05, k, w), rel=2e-3)
+
+
+def test_parametric_chart_of_the_planetary_runs():
+    chart = pg.hbm.parametric_instability(pg.PlanetaryModel(), [0.5, 1.2], [0.0, 0.2], samples=256)
+    assert chart.multiplier.shape == (2, 2)
+    assert not chart.unstable[0].any()  # no ripple: damped LTI, stable

@@ -173,6 +173,16 @@ void register_hbm(py::module_& m) {
       py::arg("system"), py::arg("options"), py::arg("continuation"), py::arg("stability"),
       py::arg("progress") = nullptr);
 
+  m.def(
+      "parametric_multiplier",
+      [](const System& s, double omega, int samples) {
+        const Eigen::MatrixXd phi = contact_monodromy(s, omega, samples);
+        const HillStability st = monodromy_stability(phi, 2.0 * M_PI / omega);
+        return std::abs(st.multipliers[0]);
+      },
+      py::arg("system"), py::arg("omega"), py::arg("samples") = 512,
+      "largest |Floquet multiplier| of the all-in-contact time-varying system");
+
   py::class_<KernelTimings>(m, "KernelTimings")
       .def_readonly("residual", &KernelTimings::residual)
       .def_readonly("residual_and_jacobian", &KernelTimings::residual_and_jacobian)

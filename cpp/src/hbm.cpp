@@ -412,38 +412,29 @@ void HarmonicBalance::hill_matrices(double omega, Eigen::MatrixXd* delta1,
 
 namespace pg {
 
-Eigen::MatrixXd HarmonicBalance::monodromy(const Eigen::Ref<const Eigen::VectorXd>& z,
-                                           int samples) const {
-  const int n = dofs_, m = elements_, H = harmonics(), nu = options_.subharmonic;
-  const double lambda = z[n * nc_];
-  const double omega = omega_at(lambda), eps = scale_at(lambda);
-  const double h = 2.0 * M_PI * nu / omega / samples;
-  const Eigen::Map<const Eigen::MatrixXd> Q(z.data(), n, nc_);
-  const Eigen::MatrixXd modal = system_.directions().transpose() * Q;  // m x nc
-  const Eigen::MatrixXd minv = system_.mass_factor().solve(Eigen::MatrixXd::Identity(n, n));
-  const Eigen::MatrixXd damp = -minv * system_.total_damping();
-  const Eigen::MatrixXd& G = system_.directions();
+namespace {
+
+// Fundamental matrix over one period of
+//   M p'' + C_t p' + (K + sum_j s_j(phi) g_j g_j^T) p = 0,
+// s_j sampled at `samples` uniform phases (element j, sample index) and
+// held over each interval; exp(h A) by a 6th-order Taylor-Horner series.
+template <class Slope>
+Eigen::MatrixXd propagate(const System& system, double period, int samples, const Slope& slope) {
+  const int n = system.dofs(), m = system.num_elements();
+  const double h = period / samples;
+  const Eigen::MatrixXd minv = system.mass_factor().solve(Eigen::MatrixXd::Identity(n, n));
+  const Eigen::MatrixXd& G = system.directions();
   Eigen::MatrixXd a = Eigen::MatrixXd::Zero(2 * n, 2 * n), kq(n, n);
   a.topRightCorner(n, n).setIdentity();
-  a.bottomRightCorner(n, n) = damp;
+  a.bottomRightCorner(n, n) = -minv * system.total_damping();
   Eigen::MatrixXd phi = Eigen::MatrixXd::Identity(2 * n, 2 * n), term(2 * n, 2 * n), next(2 * n, 2 * n);
-  Eigen::VectorXd basis(nc_);
   for (int s = 0; s < samples; ++s) {
-    const double ph = 2.0 * M_PI * s / samples;
-    basis[0] = 1.0;
-    for (int k = 1; k <= H; ++k) {
-      basis[AftBasis::cos_index(k)] = std::cos(k * ph);
-      basis[AftBasis::sin_index(k)] = std::sin(k * ph);
-    }
-    kq = system_.stiffness();
+    kq = system.stiffness();
     for (int j = 0; j < m; ++j) {
-      const Element& e = system_.element(j);
-      const double d = modal.row(j).dot(basis) - eps * e.excitation.value(nu * ph);
-      const double slope = e.stiffness.value(nu * ph) * dead_zone_slope(d, e.half_gap);
-      if (slope != 0.0) kq += slope * G.col(j) * G.col(j).transpose();
+      const double k = slope(j, s);
+      if (k != 0.0) kq += k * G.col(j) * G.col(j).transpose();
     }
     a.bottomLeftCorner(n, n).noalias() = -minv * kq;
-    // phi <- exp(h a) phi by Horner: phi + h a (phi + h a / 2 (phi + ...)).
     term = phi;
     for (int k = 6; k >= 1; --k) {
       next.noalias() = a * term;
@@ -452,6 +443,44 @@ Eigen::MatrixXd HarmonicBalance::monodromy(const Eigen::Ref<const Eigen::VectorX
     phi = term;
   }
   return phi;
+}
+
+}  // namespace
+
+Eigen::MatrixXd HarmonicBalance::monodromy(const Eigen::Ref<const Eigen::VectorXd>& z,
+                                           int samples) const {
+  const int n = dofs_, m = elements_, H = harmonics(), nu = options_.subharmonic;
+  const double lambda = z[n * nc_];
+  const double omega = omega_at(lambda), eps = scale_at(lambda);
+  const Eigen::Map<const Eigen::MatrixXd> Q(z.data(), n, nc_);
+  const Eigen::MatrixXd modal = system_.directions().transpose() * Q;  // m x nc
+  // Contact stiffness k_j(theta) f_j'(delta_j) at each sample phase.
+  Eigen::MatrixXd slopes(m, samples);
+  Eigen::VectorXd basis(nc_);
+  for (int s = 0; s < samples; ++s) {
+    const double ph = 2.0 * M_PI * s / samples;
+    basis[0] = 1.0;
+    for (int k = 1; k <= H; ++k) {
+      basis[AftBasis::cos_index(k)] = std::cos(k * ph);
+      basis[AftBasis::sin_index(k)] = std::sin(k * ph);
+    }
+    for (int j = 0; j < m; ++j) {
+      const Element& e = system_.element(j);
+      const double d = modal.row(j).dot(basis) - eps * e.excitation.value(nu * ph);
+      slopes(j, s) = e.stiffness.value(nu * ph) * dead_zone_slope(d, e.half_gap);
+    }
+  }
+  return propagate(system_, 2.0 * M_PI * nu / omega, samples,
+                   [&](int j, int s) { return slopes(j, s); });
+}
+
+Eigen::MatrixXd contact_monodromy(const System& system, double omega, int samples) {
+  if (!(omega > 0.0) || samples < 8) throw std::invalid_argument("contact_monodromy: omega > 0, samples >= 8");
+  Eigen::MatrixXd k(system.num_elements(), samples);
+  for (int j = 0; j < system.num_elements(); ++j) {
+    for (int s = 0; s < samples; ++s) k(j, s) = system.element(j).stiffness.value(2.0 * M_PI * s / samples);
+  }
+  return propagate(system, 2.0 * M_PI / omega, samples, [&](int j, int s) { return k(j, s); });
 }
 
 }  // namespace pg

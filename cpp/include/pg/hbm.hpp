@@ -155,4 +155,10 @@ class HarmonicBalance final : public ParametricResidual {
   Eigen::MatrixXd dlam_;     // dofs x nc: dR/dlambda before the strided copy
 };
 
+// Monodromy matrix of the all-in-contact linear time-varying system
+//   M p'' + C_total p' + (K + sum_j k_j(theta) g_j g_j^T) p = 0
+// (no backlash, the stiffness ripple alone) over the excitation period
+// 2 pi / omega: its multipliers decide parametric instability (Lin & Parker).
+Eigen::MatrixXd contact_monodromy(const System& system, double omega, int samples = 512);
+
 }  // namespace pg
