@@ -22,10 +22,12 @@ import pgreport as pg
 from pgreport import _core
 
 
-def branch_benchmark(model, H: int = 7):
-    b = pg.hbm.continuation(model, (0.2, 2.0), harmonics=H)
+def branch_benchmark(model, H: int = 7, omega_range=(2.0, 0.2)):
+    """Swept from 2.0 down: started at 0.2 (a homotopy start on an unstable,
+    non-smooth part) the branch turns back and leaves through 0.2."""
+    b = pg.hbm.continuation(model, omega_range, harmonics=H)
     c, t = b.counters, b.timings
-    print(f"planetary e=2 defaults, Omega 0.2..2.0, H={H}, N={b.samples}:")
+    print(f"planetary e=2 defaults, Omega {omega_range[0]}..{omega_range[1]}, H={H}, N={b.samples}:")
     print(f"  wall {t['wall']:.2f} s (continuation {t['continuation']:.2f} s, corrector {t['corrector']:.2f} s, "
           f"stability {t['stability']:.2f} s, outputs {t['outputs']:.2f} s)")
     print(f"  points {c['points']}, rejected steps {c['rejected_steps']}, corrector solves {c['corrector_solves']}, "

@@ -52,7 +52,7 @@ class CorrectorSettings:
 
     max_iterations: int = 25
     residual_tolerance: float = 1e-9
-    dense_solver: str = "qr"  # "qr" or "normal_cholesky"
+    dense_solver: str = "normal_cholesky"  # or "qr"
 
     def __post_init__(self) -> None:
         _check(self.max_iterations >= 1, "max_iterations", "must be >= 1")

@@ -25,7 +25,10 @@ enum class DenseSolver { kQr, kNormalCholesky };
 struct CorrectorOptions {
   int max_iterations = 25;            // trust-region iterations per solve
   double residual_tolerance = 1e-9;   // on |[R; c]|_2, absolute
-  DenseSolver dense_solver = DenseSolver::kQr;
+  // Normal equations: half the cost of QR per iteration at the same
+  // iteration counts (benchmarks/bench_hbm.py); the final residual is
+  // checked against residual_tolerance either way.
+  DenseSolver dense_solver = DenseSolver::kNormalCholesky;
 
   bool IsValid(std::string* error) const;
 };
