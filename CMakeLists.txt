@@ -35,6 +35,7 @@ add_library(pg_core STATIC
   cpp/src/hbm.cpp
   cpp/src/hbm_bench.cpp
   cpp/src/hbm_branch.cpp
+  cpp/src/hbm_exact.cpp
   cpp/src/hill.cpp
   cpp/src/linear_analysis.cpp
   cpp/src/planetary.cpp

@@ -192,12 +192,12 @@ class Branch:
         return len(self.omega)
 
 
-FORCE_MODELS = ("aft", "describing_function")
+FORCE_MODELS = ("aft", "describing_function", "exact")
 
 
 def _options(model, harmonics: int, samples: int, subharmonic: int, output_samples: int,
              omega: float, excitation_scale: float, parameter: str,
-             force_model: str = "aft") -> _core.HbmOptions:
+             force_model: str = "exact") -> _core.HbmOptions:
     _check(isinstance(harmonics, int) and harmonics >= 1, "harmonics", "must be an integer >= 1")
     _check(force_model in FORCE_MODELS, "force_model", f"must be one of {FORCE_MODELS} (got {force_model!r})")
     o = _core.HbmOptions()
@@ -237,13 +237,15 @@ def solve(model, omega: float, harmonics: int = 7, *, samples: int = 0, subharmo
           excitation_scale: float = 1.0, output_samples: int = 512, stability: bool = True,
           guess: np.ndarray | None = None, corrector: CorrectorSettings = CorrectorSettings(),
           stability_settings: StabilitySettings = StabilitySettings(),
-          force_model: str = "aft") -> Point:
+          force_model: str = "exact") -> Point:
     """One periodic solution at frequency ``omega`` (the corrector from the
     linear guess, else an excitation homotopy).  A failure is returned as
     ``converged=False`` with Ceres' message, never silently.
 
-    ``force_model="describing_function"`` is the paper's method (H = 1,
-    analytic describing functions of Eq. 20)."""
+    ``force_model``: "exact" (default: the piecewise-linear forces integrated
+    exactly between the located crossings of +-b), "aft" (N uniform samples,
+    aliasing error ~N^-2, corners in the branch), or "describing_function"
+    (the paper's method: H = 1, analytic describing functions of Eq. 20)."""
     o = _options(model, harmonics, samples, subharmonic, output_samples, omega, excitation_scale,
                  "frequency", force_model)
     g = np.zeros(0) if guess is None else np.asarray(guess, dtype=float)
@@ -257,7 +259,7 @@ def continuation(model, omega_range: tuple[float, float] = (0.2, 2.0), harmonics
                  settings: ContinuationSettings = ContinuationSettings(),
                  corrector: CorrectorSettings = CorrectorSettings(),
                  stability_settings: StabilitySettings = StabilitySettings(),
-                 force_model: str = "aft",
+                 force_model: str = "exact",
                  progress: ProgressCallback | None = None) -> Branch:
     """The branch of periodic solutions over Omega in ``omega_range``,
     through its folds, with stability, regimes and jump frequencies

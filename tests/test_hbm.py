@@ -264,7 +264,7 @@ def test_single_harmonic_aft_converges_to_describing_functions():
     assert df.converged and df.regime["mesh"] == "single"
     errors = []
     for N in (16, 64, 256, 1024):
-        a = pg.hbm.solve(model, 0.8, harmonics=1, samples=N, guess=df.z)
+        a = pg.hbm.solve(model, 0.8, harmonics=1, samples=N, guess=df.z, force_model="aft")
         assert a.converged
         errors.append(np.abs(a.z - df.z).max())
     assert errors[-1] < 1e-5
@@ -303,3 +303,19 @@ def test_parametric_chart_of_the_planetary_runs():
     chart = pg.hbm.parametric_instability(pg.PlanetaryModel(), [0.5, 1.2], [0.0, 0.2], samples=256)
     assert chart.multiplier.shape == (2, 2)
     assert not chart.unstable[0].any()  # no ripple: damped LTI, stable
+
+
+def test_exact_quadrature_is_the_limit_of_the_aft():
+    """The AFT's error against the exact quadrature shrinks with N (state
+    of the art: kinks make it ~N^-2, irregular); the exact one has none."""
+    model = gear_pair()
+    ex = pg.hbm.solve(model, 0.8, harmonics=7)
+    errors = [np.abs(pg.hbm.solve(model, 0.8, harmonics=7, samples=N, guess=ex.z, force_model="aft").z - ex.z).max()
+              for N in (32, 128, 1024)]
+    assert errors[0] > errors[1] > errors[2] and errors[2] < 5e-6
+    # The AFT branch has corners (zigzag folds, rejected steps); the exact
+    # one is smooth and cheaper.
+    a = pg.hbm.continuation(model, (0.2, 2.0), harmonics=7, force_model="aft", stability=False)
+    e = pg.hbm.continuation(model, (0.2, 2.0), harmonics=7, stability=False)
+    assert e.counters["corrector_iterations"] < a.counters["corrector_iterations"]
+    assert all(f.located for f in e.folds)

@@ -32,7 +32,8 @@ void register_hbm(py::module_& m) {
 
   py::enum_<ForceModel>(m, "ForceModel")
       .value("aft", ForceModel::kAft)
-      .value("describing_function", ForceModel::kDescribingFunction);
+      .value("describing_function", ForceModel::kDescribingFunction)
+      .value("exact", ForceModel::kExactQuadrature);
 
   py::class_<HbmOptions>(m, "HbmOptions")
       .def(py::init<>())

@@ -47,6 +47,11 @@ void AftBasis::multiplication_matrix(const Eigen::Ref<const Eigen::VectorXd>& w,
   // sums = [C_0, C_1, S_1, ..., C_2H, S_2H], C_p = (1/N) sum w cos(p phi),
   // S_p = (1/N) sum w sin(p phi).
   sums.noalias() = sum_table_.transpose() * w;
+  multiplication_matrix_from_sums(sums, a);
+}
+
+void AftBasis::multiplication_matrix_from_sums(const Eigen::Ref<const Eigen::VectorXd>& sums,
+                                               Eigen::Ref<Eigen::MatrixXd> a) const {
   const auto C = [&](int p) { return sums[p == 0 ? 0 : 2 * std::abs(p) - 1]; };
   const auto S = [&](int p) {
     if (p == 0) return 0.0;

@@ -64,6 +64,8 @@ bool HbmOptions::IsValid(std::string* error) const {
   if (!std::isfinite(omega) || omega <= 0.0) return fail("omega must be finite and > 0");
   if (!std::isfinite(excitation_scale)) return fail("excitation_scale must be finite");
   if (output_samples < 8) return fail("output_samples must be >= 8");
+  if (force_model == ForceModel::kExactQuadrature && harmonics > 63)
+    return fail("the exact-quadrature force model supports harmonics <= 63");
   if (force_model == ForceModel::kDescribingFunction && (harmonics != 1 || subharmonic != 1))
     return fail("the describing-function force model needs harmonics = 1 and subharmonic = 1");
   return true;
@@ -129,6 +131,36 @@ HarmonicBalance::HarmonicBalance(const System& system, const HbmOptions& options
   blocks_.resize(n * n, nc_ * nc_);
   lin_a_.resize(n, n);
   dlam_.resize(n, nc_);
+  // Exact quadrature: k_j and e_j as complex trig polynomials of phi.
+  int ed = 0, kd = 0;
+  for (const Element& e : system.elements()) {
+    ed = std::max(ed, e.excitation.harmonics());
+    kd = std::max(kd, e.stiffness.harmonics());
+  }
+  delta_degree_ = std::max(H, nu * ed);
+  kappa_degree_ = nu * kd;
+  const int D = delta_degree_, Kd = kappa_degree_;
+  delta_poly_ = Eigen::MatrixXcd::Zero(2 * D + 1, m);
+  kappa_poly_ = Eigen::MatrixXcd::Zero(2 * Kd + 1, m);
+  exc_poly_ = Eigen::MatrixXcd::Zero(2 * D + 1, m);
+  for (int j = 0; j < m; ++j) {
+    const Element& e = system.element(j);
+    kappa_poly_(Kd, j) = e.stiffness.mean;
+    for (int h = 1; h <= e.stiffness.harmonics(); ++h) {
+      const std::complex<double> c(0.5 * e.stiffness.cos_coeffs[h - 1], -0.5 * e.stiffness.sin_coeffs[h - 1]);
+      kappa_poly_(Kd + h * nu, j) = c;
+      kappa_poly_(Kd - h * nu, j) = std::conj(c);
+    }
+    exc_poly_(D, j) = e.excitation.mean;
+    for (int h = 1; h <= e.excitation.harmonics(); ++h) {
+      const std::complex<double> c(0.5 * e.excitation.cos_coeffs[h - 1], -0.5 * e.excitation.sin_coeffs[h - 1]);
+      exc_poly_(D + h * nu, j) = c;
+      exc_poly_(D - h * nu, j) = std::conj(c);
+    }
+  }
+  prod_.resize(2 * (D + Kd) + 1);
+  integ_.resize(2 * (D + Kd + 2 * H) + 1);
+  cuts_.reserve(static_cast<size_t>(4 * basis_.samples()));
 }
 
 double HarmonicBalance::omega_at(double lambda) const {
@@ -166,6 +198,18 @@ bool HarmonicBalance::Evaluate(const double* z, double* r, double* jac) {
   // AFT: coefficients -> samples of delta_j -> k_j f_j(delta_j) -> Galerkin.
   delta_.noalias() = basis_.synthesis().transpose() * modal_;
   delta_ -= eps * excitation_samples_;
+  if (options_.force_model == ForceModel::kExactQuadrature) {
+    exact_forces(eps, jac != nullptr);
+    R.noalias() = G * fcoef_.transpose();
+    R -= force_mean_;
+    R -= eps * force_coeffs_;
+    R -= (eps * omega) * damping_excitation_;
+    if (!jac) {
+      add_linear_part(omega, z, r, nullptr, nullptr);
+      return true;
+    }
+    return finish_jacobian(z, r, jac, omega, eps, true);
+  }
   for (int j = 0; j < elements_; ++j) {
     for (int s = 0; s < basis_.samples(); ++s) {
       const double d = delta_(s, j);

@@ -213,3 +213,34 @@ TEST(HarmonicBalance, DescribingFunctionJacobianMatchesFiniteDifferences) {
 
 }  // namespace
 }  // namespace pg
+
+namespace pg {
+namespace {
+
+TEST(HarmonicBalance, ExactQuadratureJacobianAndAftLimit) {
+  const System s = two_dof_system(0.3);
+  for (HbmParameter p : {HbmParameter::kFrequency, HbmParameter::kExcitationScale}) {
+    HbmOptions o;
+    o.harmonics = 4;
+    o.parameter = p;
+    o.force_model = ForceModel::kExactQuadrature;
+    HarmonicBalance hb(s, o);
+    Eigen::VectorXd z = hb.initial_guess(p == HbmParameter::kFrequency ? 0.9 : 1.3);
+    z[2] += 0.7;
+    z[5] -= 0.4;
+    expect_jacobian_matches(hb, z);
+    // AFT with many samples converges to the exact residual.
+    HbmOptions oa = o;
+    oa.force_model = ForceModel::kAft;
+    oa.samples = 1 << 14;
+    HarmonicBalance ha(s, oa);
+    const int nx = hb.num_unknowns();
+    Eigen::VectorXd r1(nx), r2(nx);
+    hb.Evaluate(z.data(), r1.data(), nullptr);
+    ha.Evaluate(z.data(), r2.data(), nullptr);
+    EXPECT_LT((r1 - r2).cwiseAbs().maxCoeff(), 1e-7);
+  }
+}
+
+}  // namespace
+}  // namespace pg

@@ -41,6 +41,11 @@ class AftBasis {
                              Eigen::Ref<Eigen::VectorXd> sums,
                              Eigen::Ref<Eigen::MatrixXd> a) const;
 
+  // The same from given averages sums = [C_0, C_1, S_1, ..., C_2H, S_2H],
+  // C_p = <w cos p phi>, S_p = <w sin p phi> (e.g. integrated exactly).
+  void multiplication_matrix_from_sums(const Eigen::Ref<const Eigen::VectorXd>& sums,
+                                       Eigen::Ref<Eigen::MatrixXd> a) const;
+
  private:
   int harmonics_;
   int samples_;

@@ -42,6 +42,11 @@ enum class ForceModel {
   // (first harmonic) times those two terms, the second harmonic of f
   // dropped as in Eq. 23.
   kDescribingFunction,
+  // Exact quadrature: the dead-zone force is k_j(theta) (delta_j -+ b_j) or
+  // 0 between the crossings of +-b_j (located on the N-sample grid, refined
+  // by regula falsi), so its Fourier coefficients and Jacobian are
+  // integrated in closed form; no aliasing (hbm_exact.cpp).
+  kExactQuadrature,
 };
 
 struct HbmOptions {
@@ -52,7 +57,7 @@ struct HbmOptions {
   double excitation_scale = 1.0;  // epsilon when it is not the parameter
   int output_samples = 512;  // samples for peak-to-peak / regimes
   HbmParameter parameter = HbmParameter::kFrequency;
-  ForceModel force_model = ForceModel::kAft;
+  ForceModel force_model = ForceModel::kExactQuadrature;  // see bench_hbm.py
 
   bool IsValid(std::string* error) const;
 };
@@ -119,6 +124,10 @@ class HarmonicBalance final : public ParametricResidual {
   // fcoef_ (nc x m) and, with jacobians, mult_all_ (dS_j/d delta_j) and
   // the excitation-scale derivative into delta_'s first column block.
   void describing_forces(double eps, bool jacobian);
+  // Element forces by exact quadrature (ForceModel 3); delta_ must hold the
+  // deflection samples.  Same outputs as describing_forces.
+  void exact_forces(double eps, bool jacobian);
+
   // Shared tail of Evaluate: element-force blocks (mult_all_) into the
   // Jacobian, the linear part, dR/dlambda.
   bool finish_jacobian(const double* z, double* r, double* jac, double omega, double eps,
@@ -152,6 +161,15 @@ class HarmonicBalance final : public ParametricResidual {
   Eigen::MatrixXd mult_all_; // m x nc^2
   Eigen::MatrixXd blocks_;   // dofs^2 x nc^2
   Eigen::MatrixXd lin_a_;    // dofs x dofs: K - w^2 M
+  // Exact-quadrature scratch: complex trig polynomials, index p + degree.
+  Eigen::MatrixXcd delta_poly_;  // (2D+1) x m, D = max(H, nu * excitation degree)
+  Eigen::MatrixXcd kappa_poly_;  // (2K+1) x m, K = nu * stiffness degree
+  Eigen::MatrixXcd exc_poly_;    // (2D+1) x m: e_j(nu phi)
+  Eigen::VectorXcd prod_;        // (2(D+K)+1)
+  Eigen::VectorXcd integ_;       // integrals of e^{i q phi} over a segment
+  std::vector<double> cuts_;     // crossing phases of one element
+  int delta_degree_ = 0;
+  int kappa_degree_ = 0;
   Eigen::MatrixXd dlam_;     // dofs x nc: dR/dlambda before the strided copy
 };
 
