@@ -51,16 +51,31 @@ def integrator_estimate(model, omegas, periods: int = 300):
 
 
 def kernel_ratio(model, b, H: int = 7):
-    o = _core.HbmOptions()
-    o.harmonics = H
     z = b.z[len(b) // 2]
-    k = _core.hbm_time_kernels(model.system, o, z, 200)
+    k = {}
+    for fm in ("aft", "exact"):
+        o = _core.HbmOptions()
+        o.harmonics = H
+        o.force_model = getattr(_core.ForceModel, fm)
+        k[fm] = _core.hbm_time_kernels(model.system, o, z, 200)
     per_iter = b.timings["corrector"] / max(1, b.counters["corrector_iterations"])
-    ref = k.dense_lu + k.residual
-    print(f"corrector iteration vs LU + AFT (size {k.size}):")
-    print(f"  per corrector iteration {per_iter * 1e6:.1f} us; dense LU {k.dense_lu * 1e6:.1f} us, "
-          f"AFT residual {k.residual * 1e6:.1f} us, residual+Jacobian {k.residual_and_jacobian * 1e6:.1f} us")
-    print(f"  ratio per-iteration / (LU + AFT) = {per_iter / ref:.2f} (target <= 3)")
+    ref = k["aft"].dense_lu + k["aft"].residual
+    print(f"corrector iteration vs LU + AFT (size {k['aft'].size}):")
+    print(f"  per corrector iteration {per_iter * 1e6:.1f} us (force model of the branch); "
+          f"dense LU {k['aft'].dense_lu * 1e6:.1f} us")
+    for fm, t in k.items():
+        print(f"  {fm:5s}: residual {t.residual * 1e6:.1f} us, residual+Jacobian {t.residual_and_jacobian * 1e6:.1f} us")
+    print(f"  ratio per-iteration / (LU + AFT residual) = {per_iter / ref:.2f} (target <= 3)")
+
+
+def accuracy_table(model, omega: float = 1.0738, H: int = 7):
+    """AFT error against the exact quadrature, by N (same solution start)."""
+    ex = pg.hbm.solve(model, omega, harmonics=H, stability=False)
+    print(f"AFT vs exact quadrature (planetary e=0.5, Omega={omega}, H={H}): max |coefficient error|")
+    for N in (32, 64, 128, 256, 512, 1024, 4096):
+        a = pg.hbm.solve(model, omega, harmonics=H, samples=N, guess=ex.z, force_model="aft", stability=False)
+        err = np.abs(a.z - ex.z).max() if a.converged else float("nan")
+        print(f"  N={N:5d}: {err:.2e}")
 
 
 def scaling_table(harmonics=(1, 3, 7, 15, 31), planets=(3, 4, 5), omega_range=(1.0, 1.2)):
@@ -86,6 +101,11 @@ def main() -> None:
     print(f"integrator sweep estimate: {per_point:.2f} s per point x {len(b)} points = {sweep:.0f} s; "
           f"HBM speed-up {sweep / b.timings['wall']:.0f}x (target >= 100x)")
     kernel_ratio(model, b)
+    a = pg.hbm.continuation(model, (2.0, 0.2), harmonics=7, force_model="aft")
+    print(f"same branch with the AFT (N={a.samples}): wall {a.timings['wall']:.2f} s, points {len(a)}, "
+          f"Newton iterations {a.counters['corrector_iterations']}, rejected {a.counters['rejected_steps']}, "
+          f"stop {a.stop_reason}")
+    accuracy_table(pg.PlanetaryModel(pg.parameters.sun_hu_2003().replace(e_sp_a=0.5e-5, e_rp_a=0.5e-5)))
     if not args.quick:
         scaling_table()
 

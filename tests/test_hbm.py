@@ -173,6 +173,24 @@ def test_unstable_point_is_left_by_integration():
     assert abs(a - p.amplitude["x"]) > 0.1 * p.amplitude["x"]
 
 
+def test_unstable_planetary_point_is_left_by_integration():
+    """Planetary (backlash active): at Omega = 0.938 the periodic solution is
+    unstable (a Neimark-Sacker-type multiplier ~1.15; Hill's method needs
+    H ~ 15 to see it, the monodromy matrix sees it at H = 7); the integration
+    started on the orbit drifts away from it."""
+    model = planetary(0.5)
+    p = pg.hbm.solve(model, 0.938, harmonics=9)
+    assert p.converged and not p.stable
+    assert abs(p.floquet_multipliers).max() == pytest.approx(1.15, abs=0.02)
+    hill = pg.hbm.solve(model, 0.938, harmonics=15, stability_settings=pg.hbm.StabilitySettings(method="hill"))
+    assert not hill.stable
+    assert abs(hill.floquet_multipliers).max() == pytest.approx(abs(p.floquet_multipliers).max(), rel=2e-3)
+    y0 = orbit_state(p, model.system.dofs, 9)
+    _, y_end, _ = integrate_periods(model, 0.938, y0, periods=150)
+    # After a whole number of periods a stable orbit would return to y0.
+    assert np.linalg.norm(y_end - y0) > 0.05 * np.linalg.norm(y0)
+
+
 # --- branch, folds, API ---------------------------------------------------
 
 def test_gear_pair_branch_has_jumps_matching_integration():
