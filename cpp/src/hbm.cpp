@@ -38,6 +38,18 @@ void put_derivative(const FourierSeries& s, int nu, int H,
   }
 }
 
+// s(nu phi) as complex coefficients c_p, p = -degree..degree (index
+// p + degree), s = sum_p c_p e^{i p phi}.
+void put_trig_poly(const FourierSeries& s, int nu, int degree, Eigen::Ref<Eigen::VectorXcd> c) {
+  c.setZero();
+  c[degree] = s.mean;
+  for (int h = 1; h <= s.harmonics(); ++h) {
+    const std::complex<double> ch(0.5 * s.cos_coeffs[h - 1], -0.5 * s.sin_coeffs[h - 1]);
+    c[degree + h * nu] = ch;
+    c[degree - h * nu] = std::conj(ch);
+  }
+}
+
 int resolved_samples(const System& system, const HbmOptions& o) {
   if (o.samples > 0) return o.samples;
   return default_samples(o.harmonics, o.subharmonic * system.max_harmonic());
@@ -144,19 +156,8 @@ HarmonicBalance::HarmonicBalance(const System& system, const HbmOptions& options
   kappa_poly_ = Eigen::MatrixXcd::Zero(2 * Kd + 1, m);
   exc_poly_ = Eigen::MatrixXcd::Zero(2 * D + 1, m);
   for (int j = 0; j < m; ++j) {
-    const Element& e = system.element(j);
-    kappa_poly_(Kd, j) = e.stiffness.mean;
-    for (int h = 1; h <= e.stiffness.harmonics(); ++h) {
-      const std::complex<double> c(0.5 * e.stiffness.cos_coeffs[h - 1], -0.5 * e.stiffness.sin_coeffs[h - 1]);
-      kappa_poly_(Kd + h * nu, j) = c;
-      kappa_poly_(Kd - h * nu, j) = std::conj(c);
-    }
-    exc_poly_(D, j) = e.excitation.mean;
-    for (int h = 1; h <= e.excitation.harmonics(); ++h) {
-      const std::complex<double> c(0.5 * e.excitation.cos_coeffs[h - 1], -0.5 * e.excitation.sin_coeffs[h - 1]);
-      exc_poly_(D + h * nu, j) = c;
-      exc_poly_(D - h * nu, j) = std::conj(c);
-    }
+    put_trig_poly(system.element(j).stiffness, nu, Kd, kappa_poly_.col(j));
+    put_trig_poly(system.element(j).excitation, nu, D, exc_poly_.col(j));
   }
   prod_.resize(2 * (D + Kd) + 1);
   integ_.resize(2 * (D + Kd + 2 * H) + 1);

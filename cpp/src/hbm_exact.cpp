@@ -72,7 +72,8 @@ void HarmonicBalance::exact_forces(double eps, bool jacobian) {
         const double v0 = delta_(s, j), v1 = delta_((s + 1) % N, j);
         const double a0 = basis_.phase(s), a1 = a0 + two_pi / N;
         for (double level : {b, -b}) {
-          if ((v0 - level) * (v1 - level) < 0.0) {
+          // ">=" on both ends: a sample exactly at the level still counts once.
+          if ((v0 >= level) != (v1 >= level)) {
             cuts_.push_back(crossing(c, D, level, a0, v0 - level, a1, v1 - level));
           }
         }
