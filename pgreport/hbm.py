@@ -187,6 +187,10 @@ class Branch:
     samples: int
     output: str                           # output used for the folds' amplitudes
     z: np.ndarray = field(repr=False)     # points x (n (2H+1) + 1)
+    # Segment of each point: 0 from the range's start; 1 from its end when
+    # the first run came back through its start or stalled (cover_range).
+    segment: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=int), repr=False)
+    stop_reasons: list[str] = field(default_factory=list)
 
     def __len__(self) -> int:
         return len(self.omega)
@@ -259,17 +263,19 @@ def continuation(model, omega_range: tuple[float, float] = (0.2, 2.0), harmonics
                  settings: ContinuationSettings = ContinuationSettings(),
                  corrector: CorrectorSettings = CorrectorSettings(),
                  stability_settings: StabilitySettings = StabilitySettings(),
-                 force_model: str = "exact",
+                 force_model: str = "exact", cover_range: bool = True,
                  progress: ProgressCallback | None = None) -> Branch:
     """The branch of periodic solutions over Omega in ``omega_range``,
     through its folds, with stability, regimes and jump frequencies
-    (``force_model`` as in :func:`solve`)."""
+    (``force_model`` as in :func:`solve`).  With ``cover_range`` a branch
+    that comes back through its start (or stalls) is followed from the other
+    end too (``Branch.segment``)."""
     lo, hi = (float(v) for v in omega_range)
     _check(lo > 0 and hi > 0 and lo != hi, "omega_range", "needs two different positive frequencies")
     o = _options(model, harmonics, samples, subharmonic, output_samples, lo, excitation_scale,
                  "frequency", force_model)
     return _run(model, o, settings.to_core(lo, hi, corrector), stability_settings.to_core(stability),
-                output, progress)
+                output, progress, cover_range)
 
 
 def continuation_in_excitation(model, omega: float, scale_range: tuple[float, float] = (0.0, 1.0),
@@ -297,7 +303,7 @@ def _replace(settings: ContinuationSettings, **changes) -> ContinuationSettings:
     return ContinuationSettings(**values)
 
 
-def _run(model, o, copt, stability, output: str | None, progress) -> Branch:
+def _run(model, o, copt, stability, output: str | None, progress, cover_range: bool = True) -> Branch:
     output = output or _default_output(model)
     _check(output in model.output_names, "output", f"unknown output {output!r}; valid: {model.output_names}")
     cb = None
@@ -305,9 +311,15 @@ def _run(model, o, copt, stability, output: str | None, progress) -> Branch:
         def cb(points: int, lam: float, step: float) -> bool:
             return progress(points, lam, step) is not False
     t0 = time.perf_counter()
-    raw = _core.hbm_continuation(model.system, o, copt, stability, cb)
+    runs = [_core.hbm_continuation(model.system, o, copt, stability, cb)]
+    if cover_range and _needs_second_run(runs[0], copt):
+        # The branch came back through its start (or stalled): follow the
+        # branch through the other end of the range too, as a second segment.
+        back = _swap(copt)
+        runs.append(_core.hbm_continuation(model.system, o, back, stability, cb))
     wall = time.perf_counter() - t0
-    points = [_point(model, s) for s in raw.points]
+    points = [_point(model, s) for r in runs for s in r.points]
+    segment = np.concatenate([np.full(len(r.points), k, dtype=int) for k, r in enumerate(runs)])
     names, meshes = model.output_names, model.mesh_names
     is_freq = o.parameter == _core.HbmParameter.frequency
     omega = np.array([p.omega for p in points])
@@ -315,7 +327,16 @@ def _run(model, o, copt, stability, output: str | None, progress) -> Branch:
     branch_amp = {n: np.array([p.amplitude[n] for p in points]) for n in names}
     stable = np.array([p.stable for p in points], dtype=bool)
     param = omega if is_freq else scale
-    folds = _folds(model, raw, param, branch_amp[output], stable, output, is_freq)
+    raw_folds, offset = [], 0
+    for r in runs:
+        raw_folds += [(f, a + offset, sg) for f, a, sg in zip(r.folds, r.fold_after, r.fold_sign)]
+        offset += len(r.points)
+    folds = _folds(model, raw_folds, param, branch_amp[output], stable, segment, output, is_freq)
+    counters: dict[str, int] = {}
+    for r in runs:
+        for key, value in dict(r.counters).items():
+            counters[key] = counters.get(key, 0) + int(value)
+    reasons = [r.stop_reason for r in runs]
     return Branch(
         parameter=param, omega=omega, excitation_scale=scale, amplitude=branch_amp,
         peak_to_peak={n: np.array([p.peak_to_peak[n] for p in points]) for n in names},
@@ -327,23 +348,45 @@ def _run(model, o, copt, stability, output: str | None, progress) -> Branch:
         instability=np.array([p.instability for p in points], dtype=object),
         iterations=np.array([p.iterations for p in points], dtype=int),
         residual_norm=np.array([p.residual_norm for p in points]),
-        folds=folds, stop_reason=raw.stop_reason, message=raw.message,
-        counters=dict(raw.counters),
-        timings={"wall": wall, "core": raw.seconds, "continuation": raw.continuation_seconds,
-                 "corrector": raw.corrector_seconds, "stability": raw.stability_seconds,
-                 "outputs": raw.output_seconds},
-        harmonics=o.harmonics, samples=raw.samples, output=output,
-        z=np.array([p.z for p in points]).reshape(len(points), -1))
+        folds=folds, stop_reason=reasons[-1], message="; ".join(r.message for r in runs),
+        counters=counters,
+        timings={"wall": wall, "core": sum(r.seconds for r in runs),
+                 "continuation": sum(r.continuation_seconds for r in runs),
+                 "corrector": sum(r.corrector_seconds for r in runs),
+                 "stability": sum(r.stability_seconds for r in runs),
+                 "outputs": sum(r.output_seconds for r in runs)},
+        harmonics=o.harmonics, samples=runs[0].samples, output=output,
+        z=np.array([p.z for p in points]).reshape(len(points), -1), segment=segment,
+        stop_reasons=reasons)
 
 
-def _folds(model, raw, param: np.ndarray, amp: np.ndarray, stable: np.ndarray, output: str,
-           is_freq: bool) -> list[Fold]:
+def _needs_second_run(raw, copt) -> bool:
+    if raw.stop_reason in ("stopped by callback", "max points"):
+        return False
+    if raw.stop_reason != "range end" or not raw.points:
+        return True
+    last = raw.points[-1].z[-1]
+    return abs(last - copt.lambda_start) < 1e-9 * abs(copt.lambda_end - copt.lambda_start)
+
+
+def _swap(copt):
+    back = _core.ContinuationOptions()
+    for name in ("initial_step", "min_step", "max_step", "grow", "shrink", "fast_iterations",
+                 "slow_iterations", "max_points", "max_turn_angle", "unknown_scale", "parameter_scale",
+                 "locate_folds", "fold_tolerance", "fold_max_iterations", "finish_at_end", "corrector"):
+        setattr(back, name, getattr(copt, name))
+    back.lambda_start, back.lambda_end = copt.lambda_end, copt.lambda_start
+    return back
+
+
+def _folds(model, raw_folds, param: np.ndarray, amp: np.ndarray, stable: np.ndarray,
+           segment: np.ndarray, output: str, is_freq: bool) -> list[Fold]:
     """Folds with their jump: the amplitude after the jump is the one on a
     stable part of the branch at the fold's parameter value."""
     k = model.output_names.index(output)
     span = float(np.ptp(param)) if len(param) else 1.0
     merged: list[tuple[int, object, int]] = []
-    for f, after, sign in zip(raw.folds, raw.fold_after, raw.fold_sign):
+    for f, after, sign in raw_folds:
         lam = f.omega if is_freq else f.excitation_scale
         if merged:
             g, _, s0 = merged[-1]
@@ -361,7 +404,7 @@ def _folds(model, raw, param: np.ndarray, amp: np.ndarray, stable: np.ndarray, o
         before = float(f.amplitude[k])
         candidates = []
         for i in range(len(param) - 1):
-            if i == after or not (stable[i] and stable[i + 1]):
+            if i == after or segment[i] != segment[i + 1] or not (stable[i] and stable[i + 1]):
                 continue
             l0, l1 = param[i], param[i + 1]
             if (l0 - lam) * (l1 - lam) <= 0 and l0 != l1:
@@ -369,7 +412,11 @@ def _folds(model, raw, param: np.ndarray, amp: np.ndarray, stable: np.ndarray, o
                 candidates.append((1 - w) * amp[i] + w * amp[i + 1])
         after_amp = min(candidates, key=lambda a: abs(a - before)) if candidates else math.nan
         if math.isnan(after_amp):
-            kind = "jump-down" if sign > 0 else "jump-up"
+            # No stable branch found at this parameter: the jump goes the
+            # way the branch continues past the fold (toward the saddle's
+            # side), e.g. up for the lower branch of a softening resonance.
+            nxt = min(after + 1, len(amp) - 1)
+            kind = "jump-up" if amp[nxt] >= amp[min(after, len(amp) - 1)] else "jump-down"
         else:
             kind = "jump-up" if after_amp > before else "jump-down"
         names = model.output_names

@@ -337,3 +337,14 @@ def test_exact_quadrature_is_the_limit_of_the_aft():
     e = pg.hbm.continuation(model, (0.2, 2.0), harmonics=7, stability=False)
     assert e.counters["corrector_iterations"] < a.counters["corrector_iterations"]
     assert all(f.located for f in e.folds)
+
+
+def test_default_planetary_branch_is_mostly_unstable_and_covers_the_range():
+    """Defaults (e = 2): from Omega = 0.2 the branch (found by the excitation
+    homotopy) turns back through 0.2; cover_range follows it from 2.0 too.
+    Most of it is unstable (MODEL.md section 7: often not T-periodic)."""
+    b = pg.hbm.continuation(pg.PlanetaryModel(), (0.2, 2.0), harmonics=7)
+    assert b.stop_reasons == ["range end", "range end"] and set(b.segment) == {0, 1}
+    assert b.omega.min() == pytest.approx(0.2) and b.omega.max() == pytest.approx(2.0)
+    assert b.stable.mean() < 0.2 and len(b.folds) > 2
+    assert {"single", "double"} & set(b.regime["sp1"])
