@@ -348,3 +348,21 @@ def test_default_planetary_branch_is_mostly_unstable_and_covers_the_range():
     assert b.omega.min() == pytest.approx(0.2) and b.omega.max() == pytest.approx(2.0)
     assert b.stable.mean() < 0.2 and len(b.folds) > 2
     assert {"single", "double"} & set(b.regime["sp1"])
+
+
+def test_subharmonic_period_contains_the_harmonic_solution():
+    """nu = 2 (period 2T): the T-periodic solution is a solution too, its
+    harmonic k sitting at response harmonic 2k."""
+    model = gear_pair()
+    p1 = pg.hbm.solve(model, 0.8, harmonics=7)
+    z1 = p1.z[:-1].reshape(15, 1)
+    z2 = np.zeros((29, 1))
+    z2[0] = z1[0]
+    for k in range(1, 8):
+        z2[2 * (2 * k) - 1], z2[2 * (2 * k)] = z1[2 * k - 1], z1[2 * k]
+    p2 = pg.hbm.solve(model, 0.8, harmonics=14, subharmonic=2, guess=np.r_[z2.ravel(), 0.8])
+    assert p2.converged and p2.iterations <= 2
+    assert p2.amplitude["x"] == pytest.approx(p1.amplitude["x"], rel=1e-9)
+    # p2p from 512 samples over 2T vs over T: sampling, not solution, differs.
+    assert p2.peak_to_peak["x"] == pytest.approx(p1.peak_to_peak["x"], rel=1e-5)
+    assert p2.stable == p1.stable
