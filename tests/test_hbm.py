@@ -366,3 +366,39 @@ def test_subharmonic_period_contains_the_harmonic_solution():
     # p2p from 512 samples over 2T vs over T: sampling, not solution, differs.
     assert p2.peak_to_peak["x"] == pytest.approx(p1.peak_to_peak["x"], rel=1e-5)
     assert p2.stable == p1.stable
+
+
+def _sweep(model, omegas, y0, periods=80):
+    """Integrator sweep: each frequency starts from the previous end state."""
+    amps, y = [], y0
+    for om in omegas:
+        ys, y, tt = integrate_periods(model, om, y, periods=periods)
+        amps.append(fundamental(ys["x"], om, tt))
+    return np.array(amps)
+
+
+def test_fold_frequencies_match_integrator_sweeps():
+    """Up-sweep along the lower branch and down-sweep along the right branch
+    of the gear pair's softening resonance: the integrator jumps within one
+    sweep step (0.005) of the HBM folds (0.619 up: 0.17 -> 0.65; 0.435
+    down: 1.25 -> 1.42)."""
+    model = gear_pair()
+    b = pg.hbm.continuation(model, (0.2, 2.0), harmonics=7)
+    up = next(f for f in b.folds if f.sweep == "up" and 0.55 < f.omega < 0.7)
+    down = next(f for f in b.folds if f.sweep == "down" and 0.4 < f.omega < 0.47)
+    step = 0.005
+    start = pg.hbm.solve(model, 0.6, harmonics=7)
+    om_up = np.arange(0.6, 0.645, step)
+    a = _sweep(model, om_up, orbit_state(start, 1, 7))
+    jump = int(np.argmax(np.abs(np.log(a[1:] / a[:-1])))) + 1
+    assert om_up[jump - 1] <= up.omega < om_up[jump]
+    assert a[jump] == pytest.approx(up.amplitude_after, rel=0.05)
+    # Right branch: stable, amplitude between the fold's and the saddle's.
+    k = int(np.argmin(np.abs(b.omega - 0.46) + 10 * ~b.stable
+                      + 10 * (np.abs(b.amplitude["x"] - 1.15) > 0.05)))
+    p = pg.hbm.solve(model, float(b.omega[k]), harmonics=7, guess=b.z[k])
+    om_dn = np.arange(float(b.omega[k]), 0.405, -step)
+    a = _sweep(model, om_dn, orbit_state(p, 1, 7))
+    jump = int(np.argmax(np.abs(np.log(a[1:] / a[:-1])))) + 1
+    assert om_dn[jump] <= down.omega < om_dn[jump - 1]
+    assert a[jump] == pytest.approx(down.amplitude_after, rel=0.05)
