@@ -49,6 +49,7 @@ test-py: setup
 
 bench: setup
 	$(PY) benchmarks/bench_integrator.py
+	$(PY) benchmarks/bench_hbm.py
 
 # Regenerate the type stubs of the compiled module after changing bindings.
 stubs: setup

@@ -14,4 +14,5 @@ PYBIND11_MODULE(_core, m) {
   pg::bindings::register_models(m);
   pg::bindings::register_linear(m);
   pg::bindings::register_integrator(m);
+  pg::bindings::register_hbm(m);
 }
