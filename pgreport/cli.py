@@ -50,6 +50,8 @@ def _build_parser() -> argparse.ArgumentParser:
     run.add_argument("-o", "--out", type=Path, help="output folder (default: the study's report.output)")
     run.add_argument("-j", "--jobs", type=int, help="local worker processes (default: cores)")
     run.add_argument("--scheduler", help="address of a running Dask scheduler (tcp://host:port)")
+    run.add_argument("--scheduler-timeout", type=float, default=20.0, metavar="SECONDS",
+                     help="how long to try to reach the scheduler (default 20)")
     run.add_argument("--no-pdf", action="store_true", help="skip the PDF")
     run.add_argument("--keep-failed", action="store_true",
                      help="reuse stored cases that failed instead of computing them again")
@@ -113,7 +115,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
     if args.jobs is not None and args.jobs < 1:
         raise ParameterError("--jobs", "must be >= 1")
     results = run_study(study, out, jobs=args.jobs, scheduler=args.scheduler,
-                        progress=not args.quiet, keep_failed=args.keep_failed)
+                        progress=not args.quiet, keep_failed=args.keep_failed,
+                        scheduler_timeout=args.scheduler_timeout)
     written = render_report(out, pdf=study.spec.report.pdf and not args.no_pdf)
     failed = [c for c in results.cases if c.status != "ok"]
     print(f"report: {written['html'].resolve()}")

@@ -166,12 +166,12 @@ def _drain(progress_queue: Any, bar: _Progress) -> None:
         bar.point(key, analysis, n)
 
 
-def _run_dask(pending: list[dict[str, Any]], scheduler: str) -> Iterator[Result]:
+def _run_dask(pending: list[dict[str, Any]], scheduler: str, timeout: float) -> Iterator[Result]:
     """Cases on an existing Dask cluster (case-level progress only)."""
     from distributed import Client, as_completed
 
     try:
-        client = Client(scheduler, timeout="20s")
+        client = Client(scheduler, timeout=f"{timeout}s")
     except (OSError, TimeoutError, ValueError) as err:
         raise SchedulerError(f"cannot reach the Dask scheduler at {scheduler!r}: {err}") from None
     with client:
@@ -186,7 +186,7 @@ def _run_dask(pending: list[dict[str, Any]], scheduler: str) -> Iterator[Result]
 
 def run_study(study: Study, out: str | Path | None = None, jobs: int | None = None,
               scheduler: str | None = None, progress: bool = True,
-              keep_failed: bool = False) -> StudyResults:
+              keep_failed: bool = False, scheduler_timeout: float = 20.0) -> StudyResults:
     """Compute every case not already stored in OUT/results; return all results.
 
     A case whose stored status is not "ok" is computed again unless
@@ -206,7 +206,7 @@ def run_study(study: Study, out: str | Path | None = None, jobs: int | None = No
     pending = [group[0] for group in same_key.values()]
     bar = _Progress(len(pending), progress)
     jobs = jobs if jobs is not None else max(1, min(len(pending), os.cpu_count() or 1))
-    stream = _run_dask(pending, scheduler) if scheduler else _run_local(pending, jobs, bar)
+    stream = _run_dask(pending, scheduler, scheduler_timeout) if scheduler else _run_local(pending, jobs, bar)
     try:
         for attrs, data in stream:
             for p in same_key[attrs["key"]]:

@@ -180,7 +180,7 @@ def test_model_command_accepts_units_and_paths(capsys):
 def test_unreachable_scheduler_exits_2(tmp_path, capsys):
     path = tmp_path / "s.yaml"
     path.write_text(_with(("report", "output"), str(tmp_path / "out")))
-    assert main(["run", str(path), "-q", "--scheduler", "tcp://127.0.0.1:9"]) == 2
+    assert main(["run", str(path), "-q", "--scheduler", "tcp://127.0.0.1:9", "--scheduler-timeout", "2"]) == 2
     assert "cannot reach the Dask scheduler" in capsys.readouterr().err
 
 
