@@ -2,9 +2,9 @@
 
 1. The planetary model (defaults, e = 2, Omega 0.2..2.0, H = 7): wall time,
    points, Newton (corrector) iterations, folds, stop reason; the ratio to a
-   brute-force integrator sweep with the same number of points (estimated
-   from a few timed steady-state integrations: scipy DOP853 on the compiled
-   rhs, until the project's integrator lands).
+   brute-force sweep of our own integrator (pgreport.integrate.sweep, each
+   point started from the previous end state) with as many Omega points as
+   the branch has, over the same range, timed in the same run.
 2. Time per corrector iteration vs one dense LU + one AFT residual of the
    same size (measured in C++).
 3. Scaling: time per continuation point for H = 1, 3, 7, 15, 31 and
@@ -16,8 +16,6 @@ import argparse
 import time
 
 import numpy as np
-from scipy.integrate import solve_ivp
-
 import pgreport as pg
 from pgreport import _core
 
@@ -36,18 +34,14 @@ def branch_benchmark(model, H: int = 7, omega_range=(2.0, 0.2)):
     return b
 
 
-def integrator_estimate(model, omegas, periods: int = 300):
-    """Seconds per steady-state point of a brute-force sweep (transient of
-    `periods` excitation periods + one sampled period)."""
-    times = []
-    y0 = np.zeros(2 * model.system.dofs)
-    for om in omegas:
-        T = 2 * np.pi / om
-        f = lambda t, y: model.system.rhs(t, y, om)  # noqa: E731
-        t0 = time.perf_counter()
-        solve_ivp(f, (0, (periods + 1) * T), y0, method="DOP853", rtol=1e-8, atol=1e-10)
-        times.append(time.perf_counter() - t0)
-    return float(np.mean(times))
+def integrator_sweep(model, points: int, omega_range=(0.2, 2.0)):
+    """Wall time of a brute-force integrator sweep with ``points`` steady states."""
+    grid = np.linspace(min(omega_range), max(omega_range), points)
+    t0 = time.perf_counter()
+    sweep = pg.integrate.sweep(model, grid, direction="down", rtol=1e-8, atol=1e-10)
+    wall = time.perf_counter() - t0
+    periodic = float(np.mean(sweep.periodic))
+    return wall, periodic
 
 
 def kernel_ratio(model, b, H: int = 7):
@@ -96,10 +90,10 @@ def main() -> None:
     args = ap.parse_args()
     model = pg.PlanetaryModel()
     b = branch_benchmark(model)
-    per_point = integrator_estimate(model, [0.5, 1.0, 1.5])
-    sweep = per_point * len(b)
-    print(f"integrator sweep estimate: {per_point:.2f} s per point x {len(b)} points = {sweep:.0f} s; "
-          f"HBM speed-up {sweep / b.timings['wall']:.0f}x (target >= 100x)")
+    sweep, periodic = integrator_sweep(model, len(b))
+    print(f"integrator sweep (ours, DOP853 rtol 1e-8, {len(b)} points, {periodic:.0%} T-periodic): {sweep:.1f} s "
+          f"({sweep / len(b) * 1e3:.0f} ms per point); HBM speed-up {sweep / b.timings['wall']:.0f}x "
+          f"(target >= 100x)")
     kernel_ratio(model, b)
     a = pg.hbm.continuation(model, (2.0, 0.2), harmonics=7, force_model="aft")
     print(f"same branch with the AFT (N={a.samples}): wall {a.timings['wall']:.2f} s, points {len(a)}, "

@@ -23,6 +23,8 @@ outputs: [X_hs, X_sd1, X_rd1, xi_s, X_cl]
 studies:
   - name: fig5
     title: "Fig. 5: frequency responses, nonlinear vs linear (X_s shown as its ξ_s component)"
+    solver:
+      linear: {parametric_points: 281, chart_khat: [0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4]}
 
   - name: fig6
     title: "Fig. 6: X_sd1 by the paper's single-harmonic HBM, our multi-harmonic HBM, and time integration"
@@ -48,6 +50,8 @@ studies:
     parameter: e
     values: [0.2, 2.0, 4.0]
     outputs: [X_sd1]
+    validate:
+      sweep: {points: 36, omega_range: [0.6, 2.0]}
 
   - name: regime_map
     title: "Regime map: impact regime and kind of motion over load T_h and error e"
@@ -57,7 +61,7 @@ studies:
       e: {values: [0.2, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0]}
     outputs: [X_sd1]
     validate:
-      sweep: {points: 16, omega_range: [0.6, 2.0]}
+      sweep: {points: 24, omega_range: [0.6, 2.0]}
 
   - name: fig8_heavy_load
     title: "Fig. 8 again at a tenfold load T_h = 500 N m (not the paper's load)"

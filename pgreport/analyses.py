@@ -41,6 +41,22 @@ def _linear(model: PlanetaryModel, settings: dict[str, Any]) -> dict[str, Any]:
     return {"omega": omega, "amplitude": {k: np.asarray(v) for k, v in amplitude.items()}}
 
 
+def _parametric(model: PlanetaryModel, settings: dict[str, Any]) -> dict[str, Any]:
+    """Where the all-in-contact linear time-varying system has no stable
+    T-periodic solution (Floquet multiplier > 1): there the motion grows
+    until the meshes separate, whatever the load or the error."""
+    from . import hbm
+
+    linear = settings["linear"]
+    lo, hi = settings["hbm"]["omega_range"]
+    omega = np.linspace(lo, hi, linear["parametric_points"])
+    out: dict[str, Any] = {"omega": omega, "multiplier": hbm.parametric_multipliers(model, omega)}
+    if linear["chart_khat"]:
+        chart = hbm.parametric_instability(model, omega, linear["chart_khat"])
+        out["chart"] = {"khat": np.asarray(chart.khat), "multiplier": np.asarray(chart.multiplier)}
+    return out
+
+
 def _per_name(mapping: Any) -> dict[str, np.ndarray]:
     return {str(k): np.asarray(v) for k, v in dict(mapping).items()}
 
@@ -179,6 +195,8 @@ def compute_case(payload: dict[str, Any], progress: Progress | None = None) -> t
         ("model", lambda: _model_data(model)),
         ("linear", lambda: _linear(model, settings)),
     ]
+    if settings["linear"].get("parametric_points"):
+        steps.append(("parametric", lambda: _parametric(model, settings)))
     if settings["hbm"].get("enabled", True):
         steps.append(("hbm", lambda: _hbm(model, settings, progress)))
     validation = payload.get("validation")

@@ -40,15 +40,15 @@ def _missing(key: str, figure: str, paper: str, what: str) -> Claim:
 
 
 def _peaks(hbm: dict[str, Any], names: list[str]) -> list[float]:
-    """Omega of the resonance peaks on the stable branch, over all outputs."""
+    """Omega of the resonance peaks of the whole branch (stable or not, as
+    the paper's curves), over all outputs."""
     from scipy.signal import find_peaks
 
     omega = np.asarray(hbm["omega"])
-    stable = np.asarray(hbm["stable"], dtype=bool)
     found: list[float] = []
     grid = np.linspace(omega.min(), omega.max(), 2000)
     for name in names:
-        amp = np.where(stable, np.asarray(hbm["amplitude"][name]), np.nan)
+        amp = np.asarray(hbm["amplitude"][name], dtype=float)
         env = np.full(grid.shape, 0.0)
         for k in range(omega.size - 1):
             if np.isnan(amp[k]) or np.isnan(amp[k + 1]) or omega[k] == omega[k + 1]:
@@ -78,9 +78,10 @@ def _resonances(results: StudyResults) -> Claim:
     peaks = _peaks(hbm, [n for n in hbm["amplitude"]])
     matched = {w for w in in_range for p in peaks if abs(p - w) <= NEAR * w}
     unmatched = [p for p in peaks if all(abs(p - w) > NEAR * w for w in natural)]
-    measured = (f"{len(peaks)} peaks at Ω = {', '.join(f'{p:.3f}' for p in peaks)}; distinct natural frequencies "
-                f"in range: {', '.join(f'{w:.3f}' for w in in_range)}; {len(matched)} of them have a peak within "
-                f"{NEAR:.0%}; {len(unmatched)} peaks are not near any (super-/subharmonic resonances)")
+    measured = (f"{len(peaks)} peaks at Ω = {', '.join(f'{p:.3f}' for p in peaks)} (HBM branch, all outputs); "
+                f"distinct natural frequencies in range: {', '.join(f'{w:.3f}' for w in in_range)}; "
+                f"{len(matched)} of them have a peak within {NEAR:.0%}; {len(unmatched)} peaks are near none "
+                f"(super-/subharmonic or parametric resonances)")
     verdict = "confirmed" if len(matched) >= 5 else ("partly" if matched else "contradicted")
     return Claim("resonances", "Fig. 5", paper, measured, verdict)
 
@@ -91,12 +92,15 @@ def _jumps(results: StudyResults) -> Claim:
     if not cases:
         return _missing("jumps", "Fig. 5", paper, "fig5 branch")
     folds = cases[0].data["hbm"]["folds"]
-    omegas = np.asarray(folds.get("omega", []))
-    natural = np.asarray(cases[0].data["model"]["natural_frequencies"])
-    near = [float(natural[np.argmin(abs(natural - w))]) for w in omegas]
-    measured = (f"{omegas.size} folds (jump frequencies) at Ω = {', '.join(f'{w:.3f}' for w in omegas)}"
-                + (f"; nearest natural frequencies {', '.join(f'{w:.3f}' for w in near)}" if near else ""))
-    return Claim("jumps", "Fig. 5", paper, measured, "confirmed" if omegas.size >= 2 else "contradicted")
+    omegas = np.sort(np.asarray(folds.get("omega", [])))
+    natural = np.unique(np.round(np.asarray(cases[0].data["model"]["natural_frequencies"]), 4))
+    lowest = float(natural[0])
+    main = omegas[omegas >= lowest]
+    near = [f"{w:.3f} (mode at {natural[np.argmin(abs(natural - w))]:.3f})" for w in main]
+    measured = (f"{omegas.size} folds; {omegas.size - main.size} of them below the lowest natural frequency "
+                f"{lowest:.3f} (superharmonic region); the others at Ω = {', '.join(near) or 'none'}")
+    return Claim("jumps", "Fig. 5", paper, measured, "confirmed" if main.size >= 2 else
+                 ("partly" if omegas.size else "contradicted"))
 
 
 def _coupled_jumps(results: StudyResults) -> Claim:
@@ -151,10 +155,11 @@ def _stiffness_ratio(results: StudyResults) -> Claim:
     if len(cases) < 2:
         return _missing("stiffness_ratio", "Fig. 7", paper, "fig7 branches")
     rows = jump_table(cases, ["X_rd1"])
-    per_case = {}
-    for r in rows:
-        if r["dual_valued_width"] is not None:
-            per_case.setdefault(r["case"], r)  # the first dual-valued region along the branch
+    per_case: dict[str, dict[str, Any]] = {}
+    for r in rows:  # the widest dual-valued region of each branch
+        if r["dual_valued_width"] is not None and r["dual_valued_width"] > per_case.get(
+                r["case"], {"dual_valued_width": -1.0})["dual_valued_width"]:
+            per_case[r["case"]] = r
     parts, ups, widths = [], [], []
     for c in cases:
         r = per_case.get(c.label)
@@ -171,18 +176,58 @@ def _stiffness_ratio(results: StudyResults) -> Claim:
     return Claim("stiffness_ratio", "Fig. 7", paper, "; ".join(parts), verdict)
 
 
-def _regime_fraction(hbm: dict[str, Any]) -> dict[str, float]:
-    stable = np.asarray(hbm["stable"], dtype=bool)
-    rank = regime_of_point(hbm["regime"])[stable]
+def _regime_fraction(rank: np.ndarray) -> dict[str, float]:
     if rank.size == 0:
         return {"none": 0.0, "single": 0.0, "double": 0.0}
     return {name: float(np.mean(rank == k)) for k, name in enumerate(("none", "single", "double"))}
 
 
-def _double_omegas(hbm: dict[str, Any]) -> np.ndarray:
+def _sweep_ranks(case: CaseRecord) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(Omega, worst regime, periodic) of the integrator sweeps of a case."""
+    omegas, ranks, periodic = [], [], []
+    for direction in ("sweep_up", "sweep_down"):
+        sweep = case.data.get("integrator", {}).get(direction)
+        if sweep and "regime" in sweep:
+            omegas.append(np.asarray(sweep["omega"]))
+            ranks.append(regime_of_point(sweep["regime"]))
+            periodic.append(np.asarray(sweep["periodic"], dtype=bool))
+    if not omegas:
+        return np.zeros(0), np.zeros(0, dtype=int), np.zeros(0, dtype=bool)
+    return np.concatenate(omegas), np.concatenate(ranks), np.concatenate(periodic)
+
+
+def parametric_note(results: StudyResults) -> str:
+    """Where the all-in-contact system is parametrically unstable (from the
+    fig5 case's stored multipliers)."""
+    from .regimes import unstable_intervals
+
+    for case in results.study("fig5"):
+        data = case.data.get("parametric")
+        if data:
+            bands = unstable_intervals(np.asarray(data["omega"]), np.asarray(data["multiplier"]))
+            if bands:
+                return ("the all-in-contact system is parametrically unstable (stiffness ripple alone) for Ω in "
+                        + ", ".join(f"[{a:.2f}, {b:.2f}]" for a, b in bands)
+                        + ": there the teeth separate at any error amplitude and load")
+            return "no parametric instability of the all-in-contact system in the range"
+    return ""
+
+
+def _describe_regimes(case: CaseRecord) -> tuple[str, dict[str, float], dict[str, float], np.ndarray]:
+    hbm = case.data["hbm"]
     stable = np.asarray(hbm["stable"], dtype=bool)
-    rank = regime_of_point(hbm["regime"])
-    return np.asarray(hbm["omega"])[(rank == 2) & stable]
+    frac = _regime_fraction(regime_of_point(hbm["regime"])[stable])
+    w, rank, periodic = _sweep_ranks(case)
+    sweep = _regime_fraction(rank)
+    text = (f"HBM stable points ({stable.mean():.0%} of the branch): {frac['none']:.0%} no impact, "
+            f"{frac['single']:.0%} single-sided, {frac['double']:.0%} double-sided")
+    if rank.size:
+        text += (f"; integrator sweeps ({rank.size} points, {np.mean(~periodic):.0%} not T-periodic): "
+                 f"{sweep['none']:.0%} no impact, {sweep['single']:.0%} single-sided, "
+                 f"{sweep['double']:.0%} double-sided")
+    doubles = np.concatenate([np.asarray(hbm["omega"])[(regime_of_point(hbm["regime"]) == 2) & stable],
+                              w[rank == 2]])
+    return text, frac, sweep if rank.size else frac, doubles
 
 
 def _error_claims(results: StudyResults) -> list[Claim]:
@@ -192,30 +237,30 @@ def _error_claims(results: StudyResults) -> list[Claim]:
         2.0: "e = 2: single-sided impacts and jumps.",
         4.0: "e = 4: also double-sided impacts (back collisions) near Ω = 1.58.",
     }
+    note = parametric_note(results)
     claims = []
     for e, paper in papers.items():
         case = cases.get(e)
         if case is None:
             claims.append(_missing(f"error_{e:g}", "Fig. 8", paper, f"fig8 branch for e = {e:g}"))
             continue
-        hbm = case.data["hbm"]
-        frac = _regime_fraction(hbm)
-        folds = int(np.asarray(hbm["folds"].get("omega", [])).size)
-        doubles = _double_omegas(hbm)
-        measured = (f"stable points: {frac['none']:.0%} no impact, {frac['single']:.0%} single-sided, "
-                    f"{frac['double']:.0%} double-sided; {folds} folds")
+        text, frac, sweep, doubles = _describe_regimes(case)
+        folds = int(np.asarray(case.data["hbm"]["folds"].get("omega", [])).size)
+        text += f"; {folds} folds"
         if doubles.size:
-            measured += f"; double-sided impacts for Ω in [{doubles.min():.3f}, {doubles.max():.3f}]"
+            text += f"; double-sided impacts for Ω in [{doubles.min():.3f}, {doubles.max():.3f}]"
+        impacts = max(frac["single"] + frac["double"], sweep["single"] + sweep["double"])
         if e == 0.2:
-            verdict = "confirmed" if frac["single"] + frac["double"] == 0 else "contradicted"
+            verdict = "confirmed" if impacts == 0 else ("partly" if impacts < 0.5 else "contradicted")
         elif e == 2.0:
-            verdict = ("confirmed" if frac["single"] > 0 and frac["double"] == 0 and folds > 0
-                       else ("partly" if frac["single"] > 0 else "contradicted"))
+            single = frac["single"] > 0 or sweep["single"] > 0
+            verdict = ("confirmed" if single and max(frac["double"], sweep["double"]) == 0 and folds > 0
+                       else ("partly" if single else "contradicted"))
         else:
-            near = doubles.size and bool(np.any(np.abs(doubles - 1.58) <= 0.1))
+            near = bool(np.any(np.abs(doubles - 1.58) <= 0.1)) if doubles.size else False
             verdict = "confirmed" if near else ("partly" if doubles.size else "contradicted")
-        claims.append(Claim(f"error_{e:g}", "Fig. 8", paper, measured, verdict,
-                            "see the regime map for the load dependence"))
+        claims.append(Claim(f"error_{e:g}", "Fig. 8", paper, text, verdict,
+                            "; ".join(x for x in (note, "the regime map shows the load dependence") if x)))
     if len(cases) >= 2:
         es = sorted(cases)
         peaks = [float(np.nanmax(cases[e].data["hbm"]["amplitude"]["X_sd1"])) for e in es]
@@ -246,10 +291,56 @@ def _regime_map_claim(results: StudyResults) -> Claim:
                 + "; ".join(f"T_h={load:g} N m: " + "/".join(
                     {0: "none", 1: "single", 2: "double", None: "?"}[grid["by_load"][load].get(e)]
                     for e in (0.2, 2.0, 4.0)) for load in loads))
-    verdict = "confirmed" if loads and loads[0] in holds else ("partly" if holds else "contradicted")
+    outside = _sequence_outside_parametric_bands(results, cases)
+    if outside is not None:
+        measured += "; " + outside[0]
+        holds_outside = outside[1]
+    else:
+        holds_outside = []
+    verdict = ("confirmed" if loads and loads[0] in holds else
+               ("partly" if holds or holds_outside else "contradicted"))
     note = (f"the sequence holds at T_h = {', '.join(f'{x:g}' for x in holds)} N m" if holds
             else "the sequence holds at no load of the grid")
+    if parametric_note(results):
+        note += "; " + parametric_note(results)
     return Claim("load", "regime map", paper, measured, verdict, note)
+
+
+def _parametric_bands(results: StudyResults) -> list[tuple[float, float]]:
+    from .regimes import unstable_intervals
+
+    for case in results.study("fig5"):
+        data = case.data.get("parametric")
+        if data:
+            return unstable_intervals(np.asarray(data["omega"]), np.asarray(data["multiplier"]))
+    return []
+
+
+def _sequence_outside_parametric_bands(results: StudyResults,
+                                       cases: list[CaseRecord]) -> tuple[str, list[float]] | None:
+    """The same check with the Omega bands of parametric instability (and a
+    0.02 margin) left out: does the paper's sequence hold elsewhere?"""
+    bands = _parametric_bands(results)
+    if not bands:
+        return None
+    worst: dict[float, dict[float, int]] = {}
+    for c in cases:
+        if not c.data or c.value("e") is None:
+            continue
+        w, rank, _ = _sweep_ranks(c)
+        keep = np.ones(w.size, dtype=bool)
+        for a, b in bands:
+            keep &= ~((w >= a - 0.02) & (w <= b + 0.02))
+        if keep.any():
+            worst.setdefault(float(c.value("T_h")), {})[float(c.value("e"))] = int(rank[keep].max())
+    names = {0: "none", 1: "single", 2: "double"}
+    holds = [load for load, row in worst.items() if (row.get(0.2), row.get(2.0), row.get(4.0)) == (0, 1, 2)]
+    text = ("outside the parametric-instability bands (integrator sweeps): "
+            + "; ".join(f"T_h={load:g}: " + "/".join(names.get(row.get(e), "?") for e in (0.2, 2.0, 4.0))
+                        for load, row in sorted(worst.items()))
+            + (f"; the sequence then holds at T_h = {', '.join(f'{x:g}' for x in sorted(holds))} N m" if holds
+               else "; the sequence holds at no load even there"))
+    return text, holds
 
 
 def sun_hu_claims(results: StudyResults) -> list[Claim]:

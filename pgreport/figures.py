@@ -135,8 +135,9 @@ def _regime_bands(ax: plt.Axes, cases: list[CaseRecord]) -> None:
     ax.set_yticklabels([c.label for c in cases], fontsize=6)
     ax.set_ylim(0, 1)
     handles = [plt.Rectangle((0, 0), 1, 1, color=REGIME_COLORS[k]) for k in (0, 1, 2)]
-    ax.legend(handles, ["no impact", "single-sided", "double-sided"], fontsize=6, ncol=3,
-              loc="upper center", bbox_to_anchor=(0.5, -0.6), frameon=False)
+    ax.legend(handles, ["no impact", "single-sided", "double-sided"], fontsize=6, ncol=1,
+              loc="center left", bbox_to_anchor=(1.01, 0.5), frameon=False, title="impact regime",
+              title_fontsize=6)
 
 
 def response_map(cases: list[CaseRecord], name: str, x_path: str, y_path: str) -> tuple[str, Rows]:

@@ -449,6 +449,14 @@ def _with_khat(model, khat: float):
     raise TypeError(f"parametric_instability needs a GearPairModel or PlanetaryModel (got {type(model).__name__})")
 
 
+def parametric_multipliers(model, omega, samples: int = 512) -> np.ndarray:
+    """Largest |Floquet multiplier| of the model's own all-in-contact linear
+    time-varying system at each Omega (> 1: parametrically unstable)."""
+    om = np.atleast_1d(np.asarray(omega, dtype=float))
+    _check(np.all(om > 0), "omega", "must be > 0")
+    return np.array([_core.parametric_multiplier(model.system, float(w), samples) for w in om])
+
+
 def parametric_instability(model, omega, khat, samples: int = 512) -> ParametricChart:
     """The Omega x khat chart (Lin & Parker's parametric instability): for
     each stiffness ratio khat (every mesh, k_a = khat k_m) and frequency
@@ -457,9 +465,5 @@ def parametric_instability(model, omega, khat, samples: int = 512) -> Parametric
     kh = np.atleast_1d(np.asarray(khat, dtype=float))
     _check(np.all(om > 0), "omega", "must be > 0")
     _check(np.all((kh >= 0) & (kh < 1)), "khat", "must be in [0, 1)")
-    mult = np.empty((len(kh), len(om)))
-    for i, k in enumerate(kh):
-        system = _with_khat(model, float(k)).system
-        for j, w in enumerate(om):
-            mult[i, j] = _core.parametric_multiplier(system, float(w), samples)
+    mult = np.array([parametric_multipliers(_with_khat(model, float(k)), om, samples) for k in kh])
     return ParametricChart(omega=om, khat=kh, multiplier=mult, unstable=mult > 1.0)

@@ -123,3 +123,46 @@ def bifurcation_figure(cases: list[CaseRecord], name: str) -> tuple[str, list[di
     ax.set_title(f"Bifurcation diagram (Poincaré section) of {name}")
     ax.grid(alpha=0.3)
     return _svg(fig), rows
+
+
+def parametric_chart_figure(case: CaseRecord) -> tuple[str, list[dict[str, Any]]] | None:
+    """Omega x khat chart of parametric instability of the all-in-contact
+    system (Lin & Parker), with the model's own stiffness ratios marked."""
+    data = case.data.get("parametric", {})
+    chart = data.get("chart")
+    if not chart:
+        return None
+    omega, khat = np.asarray(data["omega"]), np.asarray(chart["khat"])
+    mult = np.asarray(chart["multiplier"])
+    fig, ax = plt.subplots(figsize=(7.2, 3.6))
+    mesh = ax.pcolormesh(omega, khat, np.log10(np.maximum(mult, 1e-3)), shading="nearest", cmap="magma_r",
+                         vmin=-0.05, vmax=max(0.3, float(np.log10(mult.max()))))
+    ax.contour(omega, khat, mult, levels=[1.0], colors="k", linewidths=0.8)
+    fig.colorbar(mesh, ax=ax, label="log10 largest |Floquet multiplier|")
+    params = case.attrs.get("parameters", {})
+    for family, style in (("sp", "--"), ("rp", ":")):
+        if params.get(f"k_{family}_m"):
+            ax.axhline(params[f"k_{family}_a"] / params[f"k_{family}_m"], color="tab:cyan", ls=style, lw=1,
+                       label=f"model k̂_{family}")
+    ax.legend(fontsize=7, loc="upper left")
+    ax.set_xlabel("Ω")
+    ax.set_ylabel("k̂ (every mesh)")
+    ax.set_title("Parametric instability of the all-in-contact system (inside the black contour)", fontsize=9)
+    rows = [{"khat": float(k), "omega": float(w), "multiplier": float(mult[i, j])}
+            for i, k in enumerate(khat) for j, w in enumerate(omega)]
+    return _svg(fig), rows
+
+
+def unstable_intervals(omega: np.ndarray, multiplier: np.ndarray) -> list[tuple[float, float]]:
+    """Omega intervals where the multiplier exceeds 1."""
+    out, start = [], None
+    for w, m in zip(omega, multiplier):
+        if m > 1.0 and start is None:
+            start = w
+        if m <= 1.0 and start is not None:
+            out.append((float(start), float(prev)))
+            start = None
+        prev = w
+    if start is not None:
+        out.append((float(start), float(omega[-1])))
+    return out

@@ -130,9 +130,21 @@ def _extra_figures(cases: list, name: str, outputs: list[str], study: dict[str, 
                    out: Path) -> list[dict[str, Any]]:
     """Regime map (grid studies with integrator sweeps) and bifurcation
     diagram (studies with Poincaré points)."""
-    from .regimes import bifurcation_figure, regime_map_figure
+    from .regimes import bifurcation_figure, parametric_chart_figure, regime_map_figure
 
     extra = []
+    for case in cases:
+        made = parametric_chart_figure(case)
+        if made is not None:
+            svg, rows = made
+            csv_name = f"data/{name}_parametric_chart.csv"
+            _write_csv(out / csv_name, rows)
+            extra.append({"title": "Parametric instability chart (stiffness ripple, all meshes in contact)",
+                          "uri": _data_uri(svg), "csv": csv_name,
+                          "caption": "Largest Floquet multiplier of the linear time-varying system without "
+                                     "backlash (Hill/monodromy, as Lin & Parker); inside the contour no stable "
+                                     "T-periodic motion exists and the vibration grows until the teeth separate."})
+            break
     has_sweeps = any(c.data.get("integrator", {}).get("sweep_up") for c in cases)
     if study.get("grid") and has_sweeps:
         svg, rows = regime_map_figure(cases)

@@ -77,6 +77,12 @@ class IntegratorSettings(_Strict):
 
 class LinearSettings(_Strict):
     points: Annotated[int, Field(ge=2, le=100000)] = 600
+    #: Parametric instability of the all-in-contact system (stiffness ripple,
+    #: no backlash): the model's own Floquet multipliers on this many Omega
+    #: points (0: not computed) ...
+    parametric_points: Annotated[int, Field(ge=0, le=5000)] = 0
+    #: ... and the Omega x khat chart (every mesh k_a = khat k_m) at these khat.
+    chart_khat: list[Annotated[Number, Field(ge=0, lt=1)]] = []
 
 
 class SolverSettings(_Strict):

@@ -69,6 +69,25 @@ def test_csv_equals_stored_data(finished_run):
                                    case.data["linear"]["amplitude"]["X_sd1"], rtol=1e-12)
 
 
+def test_jump_table_equals_the_branch_folds(finished_run):
+    """Issue 5: the jump table's values are the stored branches' fold values."""
+    out, _ = finished_run
+    with (out / "data" / "error_jumps.csv").open() as fh:
+        rows = [r for r in csv.DictReader(fh) if r["output"] == "X_sd1"]
+    folds_in_table = 0
+    for case in load_results(out).study("error"):
+        folds = case.data["hbm"]["folds"]
+        mine = [r for r in rows if r["case"] == case.label]
+        table = sorted(float(r[k]) for r in mine for k in ("jump_up_omega", "jump_down_omega") if r[k])
+        np.testing.assert_allclose(table, sorted(folds["omega"]), rtol=1e-12)
+        for r in mine:
+            if r["jump_up_omega"]:
+                k = int(np.argmin(abs(folds["omega"] - float(r["jump_up_omega"]))))
+                assert float(r["jump_up_before"]) == pytest.approx(folds["amplitude_before"]["X_sd1"][k], rel=1e-12)
+        folds_in_table += len(table)
+    assert folds_in_table >= 2  # the e = 0.2 branch has a dual-valued region near 0.93
+
+
 def test_linear_amplitudes_scale_with_error(finished_run):
     """The linear response is proportional to e: e = 2 gives 10x e = 0.2."""
     out, _ = finished_run

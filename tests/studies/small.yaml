@@ -6,7 +6,8 @@ model:
     T_h: 50 N m
 solver:
   hbm:
-    enabled: false
+    harmonics: 5
+    omega_range: [0.8, 1.1]
   linear:
     points: 60
 outputs: [X_sd1, X_rd1]
@@ -15,6 +16,7 @@ studies:
     parameter: e
     values: [0.2, 2.0]
   - name: grid
+    solver: {hbm: {enabled: false}}
     grid:
       T_h: {values: [50, 500]}
       khat: {range: {start: 0.0, stop: 0.2, num: 2}}

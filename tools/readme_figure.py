@@ -1,0 +1,36 @@
+"""Write docs/fig8_X_sd1.png (the README's figure) from a stored `make report` run.
+
+    .venv/bin/python tools/readme_figure.py [report]
+
+Draws the stored Fig. 8 study with pgreport.figures and rasterises the SVG
+with headless chromium (Debian), so the PNG is the report's figure.
+"""
+from __future__ import annotations
+
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+from PIL import Image, ImageOps
+
+from pgreport.figures import frequency_response
+from pgreport.results import load_results
+
+
+def main(out: str = "report") -> None:
+    results = load_results(out)
+    svg, _ = frequency_response(results.study("fig8"), "X_sd1",
+                                "Fig. 8 recomputed: X_sd1 for e = 0.2, 2, 4 (defaults, T_h = 50 N m)")
+    with tempfile.TemporaryDirectory() as tmp:
+        page, shot = Path(tmp) / "fig.html", Path(tmp) / "fig.png"
+        page.write_text(f'<html><body style="margin:0;background:white">{svg}</body></html>')
+        subprocess.run(["chromium", "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars",
+                        f"--screenshot={shot}", "--window-size=760,580", page.as_uri()],
+                       check=True, capture_output=True)
+        image = Image.open(shot).convert("RGB")
+        image.crop(ImageOps.invert(image).getbbox()).save("docs/fig8_X_sd1.png", optimize=True)
+
+
+if __name__ == "__main__":
+    main(*sys.argv[1:])
