@@ -95,18 +95,15 @@ def _study_section(results: StudyResults, study: dict[str, Any], out: Path) -> d
     outputs = study.get("outputs") or spec["outputs"]
     figures = []
     for output in outputs:
-        svg, rows = frequency_response(cases, output, f"{name}: {output}")
-        csv_name = f"data/{name}_{output}_response.csv"
-        _write_csv(out / csv_name, rows)
-        figures.append({"title": f"Frequency response of {output}", "uri": _data_uri(svg), "csv": csv_name,
-                        "caption": RESPONSE_CAPTION})
+        figures.append(_figure(out, f"data/{name}_{output}_response.csv",
+                               *frequency_response(cases, output, f"{name}: {output}"),
+                               f"Frequency response of {output}", RESPONSE_CAPTION))
     if study.get("grid"):
         x_path, y_path = list(study["grid"])
-        svg, rows = response_map(cases, outputs[0], x_path, y_path)
-        csv_name = f"data/{name}_{outputs[0]}_map.csv"
-        _write_csv(out / csv_name, rows)
-        figures.append({"title": f"Peak {outputs[0]} over Ω × {y_path}", "uri": _data_uri(svg), "csv": csv_name,
-                        "caption": "Largest amplitude at each Ω (upper branch where dual-valued)."})
+        figures.append(_figure(out, f"data/{name}_{outputs[0]}_map.csv",
+                               *response_map(cases, outputs[0], x_path, y_path),
+                               f"Peak {outputs[0]} over Ω × {y_path}",
+                               "Largest amplitude at each Ω (upper branch where dual-valued)."))
     figures += _extra_figures(cases, name, outputs, study, out)
     jumps = jump_table(cases, outputs)
     _write_csv(out / f"data/{name}_jumps.csv", jumps)
@@ -126,6 +123,13 @@ def _study_section(results: StudyResults, study: dict[str, Any], out: Path) -> d
     }
 
 
+def _figure(out: Path, csv_name: str, svg: str, rows: list[dict[str, Any]], title: str,
+            caption: str) -> dict[str, Any]:
+    """Write the data behind a figure as CSV; the figure entry of the page."""
+    _write_csv(out / csv_name, rows)
+    return {"title": title, "uri": _data_uri(svg), "csv": csv_name, "caption": caption}
+
+
 def _extra_figures(cases: list, name: str, outputs: list[str], study: dict[str, Any],
                    out: Path) -> list[dict[str, Any]]:
     """Regime map (grid studies with integrator sweeps) and bifurcation
@@ -136,36 +140,30 @@ def _extra_figures(cases: list, name: str, outputs: list[str], study: dict[str, 
     for case in cases:
         made = parametric_chart_figure(case)
         if made is not None:
-            svg, rows = made
-            csv_name = f"data/{name}_parametric_chart.csv"
-            _write_csv(out / csv_name, rows)
-            extra.append({"title": "Parametric instability chart (stiffness ripple, all meshes in contact)",
-                          "uri": _data_uri(svg), "csv": csv_name,
-                          "caption": "Largest Floquet multiplier of the linear time-varying system without "
-                                     "backlash (Hill/monodromy, as Lin & Parker); inside the contour no stable "
-                                     "T-periodic motion exists and the vibration grows until the teeth separate."})
+            extra.append(_figure(
+                out, f"data/{name}_parametric_chart.csv", *made,
+                "Parametric instability chart (stiffness ripple, all meshes in contact)",
+                "Largest Floquet multiplier of the linear time-varying system without backlash (monodromy, "
+                "as Lin & Parker); inside the contour no stable T-periodic motion exists and the vibration "
+                "grows until the teeth separate."))
             break
     has_sweeps = any(c.data.get("integrator", {}).get("sweep_up") for c in cases)
     if study.get("grid") and has_sweeps:
-        svg, rows = regime_map_figure(cases)
-        csv_name = f"data/{name}_regime_map.csv"
-        _write_csv(out / csv_name, rows)
-        extra.append({"title": "Regime map: worst impact regime and kind of motion over the grid",
-                      "uri": _data_uri(svg), "csv": csv_name,
-                      "caption": "Left: the worst impact regime met over the Ω range (integrator sweeps up and "
-                                 "down, and stable HBM points). Right: the kind of steady motion the integrator "
-                                 "finds somewhere in the range (T-periodic everywhere, subharmonic, or not periodic)."})
+        extra.append(_figure(
+            out, f"data/{name}_regime_map.csv", *regime_map_figure(cases),
+            "Regime map: worst impact regime and kind of motion over the grid",
+            "Left: the worst impact regime met over the Ω range (integrator sweeps up and down, and stable "
+            "HBM points). Right: the kind of steady motion the integrator finds somewhere in the range "
+            "(T-periodic everywhere, subharmonic, or not periodic)."))
     elif has_sweeps:
         made = bifurcation_figure(cases, outputs[0])
         if made is not None:
-            svg, rows = made
-            csv_name = f"data/{name}_{outputs[0]}_poincare.csv"
-            _write_csv(out / csv_name, rows)
-            extra.append({"title": f"Bifurcation diagram of {outputs[0]} from the integrator sweeps",
-                          "uri": _data_uri(svg), "csv": csv_name,
-                          "caption": "One dot per excitation period of the sampled steady motion: a single dot "
-                                     "is T-periodic motion, k dots a period-k subharmonic, a cloud quasi-periodic "
-                                     "or chaotic motion, which no harmonic balance can represent."})
+            extra.append(_figure(
+                out, f"data/{name}_{outputs[0]}_poincare.csv", *made,
+                f"Bifurcation diagram of {outputs[0]} from the integrator sweeps",
+                "One dot per excitation period of the sampled steady motion: a single dot is T-periodic "
+                "motion, k dots a period-k subharmonic, a cloud quasi-periodic or chaotic motion, which no "
+                "harmonic balance can represent."))
     return extra
 
 

@@ -186,30 +186,14 @@ bool HarmonicBalance::Evaluate(const double* z, double* r, double* jac) {
   modal_.noalias() = Q.transpose() * G;
   if (options_.force_model == ForceModel::kDescribingFunction) {
     describing_forces(eps, jac != nullptr);
-    R.noalias() = G * fcoef_.transpose();
-    R -= force_mean_;
-    R -= eps * force_coeffs_;
-    R -= (eps * omega) * damping_excitation_;
-    if (!jac) {
-      add_linear_part(omega, z, r, nullptr, nullptr);
-      return true;
-    }
-    return finish_jacobian(z, r, jac, omega, eps, true);
+    return finish_coefficient_forces(z, r, jac, omega, eps);
   }
   // AFT: coefficients -> samples of delta_j -> k_j f_j(delta_j) -> Galerkin.
   delta_.noalias() = basis_.synthesis().transpose() * modal_;
   delta_ -= eps * excitation_samples_;
   if (options_.force_model == ForceModel::kExactQuadrature) {
     exact_forces(eps, jac != nullptr);
-    R.noalias() = G * fcoef_.transpose();
-    R -= force_mean_;
-    R -= eps * force_coeffs_;
-    R -= (eps * omega) * damping_excitation_;
-    if (!jac) {
-      add_linear_part(omega, z, r, nullptr, nullptr);
-      return true;
-    }
-    return finish_jacobian(z, r, jac, omega, eps, true);
+    return finish_coefficient_forces(z, r, jac, omega, eps);
   }
   for (int j = 0; j < elements_; ++j) {
     for (int s = 0; s < basis_.samples(); ++s) {
@@ -235,6 +219,20 @@ bool HarmonicBalance::Evaluate(const double* z, double* r, double* jac) {
     mult_all_.row(j) = Eigen::Map<const Eigen::RowVectorXd>(mult_.data(), nc * nc);
   }
   return finish_jacobian(z, r, jac, omega, eps, false);
+}
+
+bool HarmonicBalance::finish_coefficient_forces(const double* z, double* r, double* jac,
+                                                double omega, double eps) {
+  Eigen::Map<Eigen::MatrixXd> R(r, dofs_, nc_);
+  R.noalias() = system_.directions() * fcoef_.transpose();
+  R -= force_mean_;
+  R -= eps * force_coeffs_;
+  R -= (eps * omega) * damping_excitation_;
+  if (!jac) {
+    add_linear_part(omega, z, r, nullptr, nullptr);
+    return true;
+  }
+  return finish_jacobian(z, r, jac, omega, eps, true);
 }
 
 bool HarmonicBalance::finish_jacobian(const double* z, double* r, double* jac, double omega,

@@ -128,6 +128,12 @@ class HarmonicBalance final : public ParametricResidual {
   // deflection samples.  Same outputs as describing_forces.
   void exact_forces(double eps, bool jacobian);
 
+  // Tail of Evaluate for the force models that give the element forces'
+  // Fourier coefficients directly (fcoef_): Galerkin residual, then the
+  // Jacobian through finish_jacobian.
+  bool finish_coefficient_forces(const double* z, double* r, double* jac, double omega,
+                                 double eps);
+
   // Shared tail of Evaluate: element-force blocks (mult_all_) into the
   // Jacobian, the linear part, dR/dlambda.
   bool finish_jacobian(const double* z, double* r, double* jac, double omega, double eps,
