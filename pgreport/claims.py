@@ -287,7 +287,7 @@ def _regime_map_claim(results: StudyResults) -> Claim:
         if r02 == 0 and r2 == 1 and r4 == 2:
             holds.append(load)
     loads = sorted(grid["by_load"])
-    measured = (f"worst regime over Ω for e = 0.2 / 2 / 4 at each T_h: "
+    measured = ("worst regime over Ω for e = 0.2 / 2 / 4 at each T_h: "
                 + "; ".join(f"T_h={load:g} N m: " + "/".join(
                     {0: "none", 1: "single", 2: "double", None: "?"}[grid["by_load"][load].get(e)]
                     for e in (0.2, 2.0, 4.0)) for load in loads))

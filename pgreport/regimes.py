@@ -154,15 +154,7 @@ def parametric_chart_figure(case: CaseRecord) -> tuple[str, list[dict[str, Any]]
 
 
 def unstable_intervals(omega: np.ndarray, multiplier: np.ndarray) -> list[tuple[float, float]]:
-    """Omega intervals where the multiplier exceeds 1."""
-    out, start = [], None
-    for w, m in zip(omega, multiplier):
-        if m > 1.0 and start is None:
-            start = w
-        if m <= 1.0 and start is not None:
-            out.append((float(start), float(prev)))
-            start = None
-        prev = w
-    if start is not None:
-        out.append((float(start), float(omega[-1])))
-    return out
+    """Omega intervals (first and last grid point) where the multiplier exceeds 1."""
+    unstable = np.asarray(multiplier) > 1.0
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], unstable.astype(int), [0]])))
+    return [(float(omega[a]), float(omega[b - 1])) for a, b in zip(edges[::2], edges[1::2])]

@@ -109,7 +109,8 @@ def load_results(out: str | Path) -> StudyResults:
     out = Path(out)
     try:
         manifest = json.loads((out / MANIFEST).read_text())
-        manifest["cases"], manifest["spec"]  # noqa: B018 - required keys
+        if not isinstance(manifest, dict) or "cases" not in manifest or "spec" not in manifest:
+            raise KeyError("cases/spec")
     except (OSError, ValueError, KeyError, TypeError) as err:
         raise ResultsError(f"{out} holds no readable stored study ({MANIFEST}: {err})") from None
     records = []

@@ -20,9 +20,10 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_valida
 from . import paths
 from .parameters import ParameterError, Parameters, load_set
 from .units import UnitError, to_si
-from .yamlsource import SourceMap, StudyInputError, format_path, load_yaml, read_yaml_file
+from .yamlsource import SourceMap, StudyInputError, load_yaml, read_yaml_file
 
-__all__ = ["Case", "Study", "StudyInputError", "load_study", "study_from_dict"]
+__all__ = ["DEFAULT_OUTPUTS", "Case", "Study", "StudyFile", "StudyInputError", "load_study",
+           "study_from_dict", "study_from_text", "writable_problem"]
 
 DEFAULT_OUTPUTS = ["X_hs", "X_sd1", "X_rd1", "xi_s", "X_cl"]
 #: Largest number of cases one study may expand to.
@@ -218,10 +219,6 @@ class Study:
     @property
     def name(self) -> str:
         return self.spec.name
-
-    def outputs_for(self, study: str) -> list[str]:
-        spec = next(s for s in self.spec.studies if s.name == study)
-        return list(spec.outputs or self.spec.outputs)
 
     def all_cases(self) -> list[Case]:
         return [c for cases in self.cases.values() for c in cases]
@@ -482,5 +479,3 @@ def _writable(folder: Path) -> bool:
 
     return os.access(folder, os.W_OK | os.X_OK)
 
-
-__all__ += ["format_path", "DEFAULT_OUTPUTS", "StudyFile", "study_from_text"]

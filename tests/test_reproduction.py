@@ -49,6 +49,9 @@ def test_claims_are_computed_from_results(tmp_path):
         assert any(ch.isdigit() for ch in base[key].measured)
     # The paper's Fig. 6 study was left out: its claim says so.
     assert base["agreement"].verdict == "not computed"
+    html = (tmp_path / "base" / "index.html").read_text()
+    assert 'id="claims-table"' in html and 'id="model-choices"' in html
+    assert base["error_2"].measured in html  # the report shows the computed entry itself
     # A tenfold load keeps e = 2 in contact far more: the numbers change.
     heavy = _claims(tmp_path / "heavy", T_h="500 N m")
     assert heavy["error_2"].measured != base["error_2"].measured
