@@ -467,20 +467,25 @@ Eigen::MatrixXd propagate(const System& system, double period, int samples, cons
   const double h = period / samples;
   const Eigen::MatrixXd minv = system.mass_factor().solve(Eigen::MatrixXd::Identity(n, n));
   const Eigen::MatrixXd& G = system.directions();
-  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(2 * n, 2 * n), kq(n, n);
-  a.topRightCorner(n, n).setIdentity();
-  a.bottomRightCorner(n, n) = -minv * system.total_damping();
+  // The state matrix is [[0, I], [B, D]] with B = -M^-1 (K + sum k_j g_j g_j^T)
+  // and D = -M^-1 C: products with it cost two n x n blocks, not one 2n x 2n.
+  const Eigen::MatrixXd D = -minv * system.total_damping();
+  const Eigen::MatrixXd B0 = -minv * system.stiffness();
+  const Eigen::MatrixXd minv_g = -minv * G;
+  Eigen::MatrixXd B(n, n);
   Eigen::MatrixXd phi = Eigen::MatrixXd::Identity(2 * n, 2 * n), term(2 * n, 2 * n), next(2 * n, 2 * n);
   for (int s = 0; s < samples; ++s) {
-    kq = system.stiffness();
+    B = B0;
     for (int j = 0; j < m; ++j) {
       const double k = slope(j, s);
-      if (k != 0.0) kq += k * G.col(j) * G.col(j).transpose();
+      if (k != 0.0) B.noalias() += (k * minv_g.col(j)) * G.col(j).transpose();
     }
-    a.bottomLeftCorner(n, n).noalias() = -minv * kq;
+    // phi <- (I + hA (I + hA/2 (... (I + hA/6)))) phi: 6th-order Taylor step.
     term = phi;
     for (int k = 6; k >= 1; --k) {
-      next.noalias() = a * term;
+      next.topRows(n) = term.bottomRows(n);
+      next.bottomRows(n).noalias() = B * term.topRows(n);
+      next.bottomRows(n).noalias() += D * term.bottomRows(n);
       term = phi + (h / k) * next;
     }
     phi = term;
