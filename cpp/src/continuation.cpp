@@ -40,18 +40,16 @@ class Tracer {
   CorrectorResult correct(Eigen::VectorXd& z, const Eigen::VectorXd& ref,
                           const Eigen::VectorXd& dir) {
     const auto t0 = Clock::now();
-    CorrectorResult c = corrector_.solve(z, ref, dir);
-    out_.corrector_seconds += seconds_since(t0);
-    out_.corrector_solves += 1;
-    out_.corrector_iterations += c.iterations;
-    out_.residual_evaluations += c.residual_evaluations;
-    out_.jacobian_evaluations += c.jacobian_evaluations;
-    return c;
+    return counted(corrector_.solve(z, ref, dir), t0);
   }
 
   CorrectorResult correct_sphere(Eigen::VectorXd& z, const Eigen::VectorXd& center, double radius) {
     const auto t0 = Clock::now();
-    CorrectorResult c = corrector_.solve_on_sphere(z, center, weights_, radius);
+    return counted(corrector_.solve_on_sphere(z, center, weights_, radius), t0);
+  }
+
+  // Adds one corrector solve (started at t0) to the counters.
+  CorrectorResult counted(CorrectorResult c, Clock::time_point t0) {
     out_.corrector_seconds += seconds_since(t0);
     out_.corrector_solves += 1;
     out_.corrector_iterations += c.iterations;

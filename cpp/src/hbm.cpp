@@ -179,11 +179,9 @@ bool HarmonicBalance::Evaluate(const double* z, double* r, double* jac) {
   const double omega = omega_at(lambda), eps = scale_at(lambda);
   if (!std::isfinite(lambda) || omega <= 0.0) return false;
   const Eigen::Map<const Eigen::MatrixXd> Q(z, n, nc);
-  Eigen::Map<Eigen::MatrixXd> R(r, n, nc);
-  const Eigen::MatrixXd& G = system_.directions();
   const Eigen::VectorXd& b = system_.half_gaps();
 
-  modal_.noalias() = Q.transpose() * G;
+  modal_.noalias() = Q.transpose() * system_.directions();
   if (options_.force_model == ForceModel::kDescribingFunction) {
     describing_forces(eps, jac != nullptr);
     return finish_coefficient_forces(z, r, jac, omega, eps);
@@ -203,14 +201,8 @@ bool HarmonicBalance::Evaluate(const double* z, double* r, double* jac) {
     }
   }
   fcoef_.noalias() = basis_.analysis().transpose() * force_;
-  R.noalias() = G * fcoef_.transpose();
-  R -= force_mean_;
-  R -= eps * force_coeffs_;
-  R -= (eps * omega) * damping_excitation_;
-  if (!jac) {
-    add_linear_part(omega, z, r, nullptr, nullptr);
-    return true;
-  }
+  if (!jac) return finish_coefficient_forces(z, r, nullptr, omega, eps);
+  galerkin_residual(r, omega, eps);
 
   // dR/dx of the element forces: sum_j A_j (x) g_j g_j^T with
   // A_j = D diag(k_j f_j') E^T (AftBasis::multiplication_matrix).
@@ -221,13 +213,17 @@ bool HarmonicBalance::Evaluate(const double* z, double* r, double* jac) {
   return finish_jacobian(z, r, jac, omega, eps, false);
 }
 
-bool HarmonicBalance::finish_coefficient_forces(const double* z, double* r, double* jac,
-                                                double omega, double eps) {
+void HarmonicBalance::galerkin_residual(double* r, double omega, double eps) const {
   Eigen::Map<Eigen::MatrixXd> R(r, dofs_, nc_);
   R.noalias() = system_.directions() * fcoef_.transpose();
   R -= force_mean_;
   R -= eps * force_coeffs_;
   R -= (eps * omega) * damping_excitation_;
+}
+
+bool HarmonicBalance::finish_coefficient_forces(const double* z, double* r, double* jac,
+                                                double omega, double eps) {
+  galerkin_residual(r, omega, eps);
   if (!jac) {
     add_linear_part(omega, z, r, nullptr, nullptr);
     return true;

@@ -128,9 +128,11 @@ class HarmonicBalance final : public ParametricResidual {
   // deflection samples.  Same outputs as describing_forces.
   void exact_forces(double eps, bool jacobian);
 
-  // Tail of Evaluate for the force models that give the element forces'
-  // Fourier coefficients directly (fcoef_): Galerkin residual, then the
-  // Jacobian through finish_jacobian.
+  // r = G fcoef_^T - F(eps, omega): the nonlinear and external parts of the
+  // Galerkin residual (the linear part is added by add_linear_part).
+  void galerkin_residual(double* r, double omega, double eps) const;
+  // Tail of Evaluate once fcoef_ holds the element forces' Fourier
+  // coefficients: Galerkin residual, linear part, Jacobian (finish_jacobian).
   bool finish_coefficient_forces(const double* z, double* r, double* jac, double omega,
                                  double eps);
 
