@@ -25,11 +25,11 @@ class BranchResidual final : public ParametricResidual {
   bool Evaluate(const double* z, double* r, double* jacobian) override { return hb_.Evaluate(z, r, jacobian); }
   bool Signature(const double* z, std::vector<int>* signature) override {
     const Eigen::Map<const Eigen::VectorXd> zv(z, hb_.num_unknowns() + 1);
-    const HbmPointOutputs o = hb_.outputs(zv);
+    hb_.deflection_range(zv, &lo_, &hi_);
     const Eigen::VectorXd& b = hb_.system().half_gaps();
     signature->resize(b.size());
     for (Eigen::Index j = 0; j < b.size(); ++j) {
-      const double lo = o.min_deflection[j], hi = o.max_deflection[j];
+      const double lo = lo_[j], hi = hi_[j];
       (*signature)[j] = b[j] <= 0.0 ? 0 : (hi > b[j] ? 1 : 0) | (lo <= b[j] && hi >= -b[j] ? 2 : 0) | (lo < -b[j] ? 4 : 0);
     }
     return true;
@@ -37,6 +37,7 @@ class BranchResidual final : public ParametricResidual {
 
  private:
   HarmonicBalance& hb_;
+  Eigen::VectorXd lo_, hi_;  // deflection range per element
 };
 
 }  // namespace

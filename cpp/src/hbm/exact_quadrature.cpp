@@ -83,6 +83,21 @@ void basis_values(double phi, int H, bool weighted, Eigen::Ref<Eigen::VectorXd> 
   }
 }
 
+// Integrals of e^{i q phi} over [a, e], q = -Qmax..Qmax, into out[q + Qmax]:
+// (e^{i q e} - e^{i q a}) / (i q).  The powers by recurrence (one sincos per
+// end, not one per q: these were a fifth of a branch's time) lose ~q ulp,
+// far below the corrector's 1e-9; q < 0 is the conjugate of q > 0.
+void segment_integrals(double a, double e, int Qmax, Eigen::Ref<Eigen::VectorXcd> out) {
+  const cd step_e = std::polar(1.0, e), step_a = std::polar(1.0, a);
+  cd we = step_e, wa = step_a;
+  out[Qmax] = cd(e - a);
+  for (int q = 1; q <= Qmax; ++q, we *= step_e, wa *= step_a) {
+    const cd v = (we - wa) * cd(0.0, -1.0 / q);
+    out[Qmax + q] = v;
+    out[Qmax - q] = std::conj(v);
+  }
+}
+
 }  // namespace
 
 void HarmonicBalance::exact_damper_segment(int j, const Eigen::Ref<const Eigen::VectorXcd>& c, double a,
@@ -235,10 +250,7 @@ void HarmonicBalance::exact_forces(double omega, double eps, bool jacobian) {
           continue;  // in the gap: no force
         }
       }
-      // Integrals of e^{i q phi} over [a, e], q = -Qmax..Qmax.
-      for (int q = -Qmax; q <= Qmax; ++q) {
-        integ_[q + Qmax] = q == 0 ? cd(e - a) : (std::polar(1.0, q * e) - std::polar(1.0, q * a)) / cd(0.0, q);
-      }
+      segment_integrals(a, e, Qmax, integ_);
       // prod = kappa * (delta - sgn b), degree P.
       prod_.setZero();
       for (int p1 = -K; p1 <= K; ++p1) {

@@ -459,6 +459,43 @@ Eigen::VectorXd HarmonicBalance::initial_guess(double lambda, std::string* note)
   return z;
 }
 
+const HarmonicBalance::PhaseGrid& HarmonicBalance::phase_grid(int samples) const {
+  for (const auto& g : phase_grids_) {
+    if (g.first == samples) return *g.second;
+  }
+  const int m = elements_, H = harmonics(), nu = options_.subharmonic;
+  auto grid = std::make_unique<PhaseGrid>();
+  grid->synthesis.resize(nc_, samples);
+  grid->stiffness.resize(m, samples);
+  grid->excitation.resize(m, samples);
+  for (int s = 0; s < samples; ++s) {
+    const double phi = 2.0 * M_PI * s / samples;
+    grid->synthesis(0, s) = 1.0;
+    for (int k = 1; k <= H; ++k) {
+      grid->synthesis(AftBasis::cos_index(k), s) = std::cos(k * phi);
+      grid->synthesis(AftBasis::sin_index(k), s) = std::sin(k * phi);
+    }
+    for (int j = 0; j < m; ++j) {
+      grid->stiffness(j, s) = system_.element(j).stiffness.value(nu * phi);
+      grid->excitation(j, s) = system_.element(j).excitation.value(nu * phi);
+    }
+  }
+  phase_grids_.emplace_back(samples, std::move(grid));
+  return *phase_grids_.back().second;
+}
+
+void HarmonicBalance::deflection_range(const Eigen::Ref<const Eigen::VectorXd>& z,
+                                       Eigen::VectorXd* min_deflection, Eigen::VectorXd* max_deflection) const {
+  const int n = dofs_;
+  const double eps = scale_at(z[n * nc_]);
+  const Eigen::Map<const Eigen::MatrixXd> Q(z.data(), n, nc_);
+  const PhaseGrid& grid = phase_grid(options_.output_samples);
+  const Eigen::MatrixXd modal = system_.directions().transpose() * Q;  // m x nc
+  const Eigen::MatrixXd d = modal * grid.synthesis - eps * grid.excitation;
+  *min_deflection = d.rowwise().minCoeff();
+  *max_deflection = d.rowwise().maxCoeff();
+}
+
 HbmPointOutputs HarmonicBalance::outputs(const Eigen::Ref<const Eigen::VectorXd>& z) const {
   const int n = dofs_, m = elements_, H = harmonics(), nu = options_.subharmonic;
   const int nx = n * nc_, Ns = options_.output_samples;
@@ -476,23 +513,14 @@ HbmPointOutputs HarmonicBalance::outputs(const Eigen::Ref<const Eigen::VectorXd>
                                   out.output_coefficients(o, AftBasis::sin_index(nu)));
   }
   // Fine time grid: q(phi), e_j(nu phi) with all their harmonics.
-  Eigen::MatrixXd synth(nc_, Ns), esamp(m, Ns);
-  for (int s = 0; s < Ns; ++s) {
-    const double phi = 2.0 * M_PI * s / Ns;
-    synth(0, s) = 1.0;
-    for (int k = 1; k <= H; ++k) {
-      synth(AftBasis::cos_index(k), s) = std::cos(k * phi);
-      synth(AftBasis::sin_index(k), s) = std::sin(k * phi);
-    }
-    for (int j = 0; j < m; ++j) esamp(j, s) = eps * system_.element(j).excitation.value(nu * phi);
-  }
+  const PhaseGrid& grid = phase_grid(Ns);
+  const Eigen::MatrixXd& synth = grid.synthesis;
+  const Eigen::MatrixXd esamp = eps * grid.excitation;
   const Eigen::MatrixXd q = Q * synth;
   const Eigen::MatrixXd y = system_.output_map() * q - system_.output_excitation() * esamp;
   out.mean = y.rowwise().mean();
   out.peak_to_peak = y.rowwise().maxCoeff() - y.rowwise().minCoeff();
-  const Eigen::MatrixXd d = system_.directions().transpose() * q - esamp;
-  out.min_deflection = d.rowwise().minCoeff();
-  out.max_deflection = d.rowwise().maxCoeff();
+  deflection_range(z, &out.min_deflection, &out.max_deflection);
   out.regime.resize(m);
   for (int j = 0; j < m; ++j) {
     const double bj = system_.half_gaps()[j];
@@ -581,7 +609,30 @@ Eigen::MatrixXd propagate(const System& system, double period, int samples, cons
   const bool switched = system.has_switched_damping();
   Eigen::MatrixXd B(n, n), D = D0;
   Eigen::MatrixXd phi = Eigen::MatrixXd::Identity(2 * n, 2 * n), term(2 * n, 2 * n), next(2 * n, 2 * n);
-  for (int s = 0; s < samples; ++s) {
+  // x <- (I + hA (I + hA/2 (... (I + hA/6)))) x: the 6th-order Taylor step.
+  const auto taylor_step = [&](Eigen::MatrixXd& x) {
+    term = x;
+    for (int k = 6; k >= 1; --k) {
+      next.topRows(n) = term.bottomRows(n);
+      next.bottomRows(n).noalias() = B * term.topRows(n);
+      next.bottomRows(n).noalias() += D * term.bottomRows(n);
+      term = x + (h / k) * next;
+    }
+    x = term;
+  };
+  const auto same_matrix = [&](int s, int t) {
+    for (int j = 0; j < m; ++j) {
+      if (slope(j, s) != slope(j, t) || (switched && damper(j, s) != damper(j, t))) return false;
+    }
+    return true;
+  };
+  for (int s = 0; s < samples;) {
+    // A run of samples with the same contact state and stiffness (all of a
+    // period but the contact changes when the stiffness is constant) has one
+    // step matrix E, applied as E^run by squaring: a few products, not one
+    // Taylor step per sample.
+    int run = 1;
+    while (s + run < samples && same_matrix(s, s + run)) ++run;
     B = B0;
     for (int j = 0; j < m; ++j) {
       const double k = slope(j, s);
@@ -596,15 +647,17 @@ Eigen::MatrixXd propagate(const System& system, double period, int samples, cons
         if (jump != 0.0) phi.bottomRows(n).noalias() += (jump * minv_g.col(j)) * (G.col(j).transpose() * phi.topRows(n));
       }
     }
-    // phi <- (I + hA (I + hA/2 (... (I + hA/6)))) phi: 6th-order Taylor step.
-    term = phi;
-    for (int k = 6; k >= 1; --k) {
-      next.topRows(n) = term.bottomRows(n);
-      next.bottomRows(n).noalias() = B * term.topRows(n);
-      next.bottomRows(n).noalias() += D * term.bottomRows(n);
-      term = phi + (h / k) * next;
+    if (run == 1) {
+      taylor_step(phi);
+    } else {
+      Eigen::MatrixXd step = Eigen::MatrixXd::Identity(2 * n, 2 * n);
+      taylor_step(step);
+      for (int r = run; r > 0; r >>= 1) {
+        if (r & 1) phi = step * phi;
+        if (r > 1) step = step * step;
+      }
     }
-    phi = term;
+    s += run;
   }
   return phi;
 }
@@ -620,19 +673,14 @@ Eigen::MatrixXd HarmonicBalance::monodromy(const Eigen::Ref<const Eigen::VectorX
   const Eigen::MatrixXd modal = system_.directions().transpose() * Q;  // m x nc
   // Contact stiffness k_j(theta) f_j'(delta_j) and switched damper c_j
   // chi_j at each sample phase.
+  const PhaseGrid& grid = phase_grid(samples);
+  const Eigen::MatrixXd deflection = modal * grid.synthesis - eps * grid.excitation;  // m x samples
   Eigen::MatrixXd slopes(m, samples), dampers = Eigen::MatrixXd::Zero(m, samples);
-  Eigen::VectorXd basis(nc_);
   for (int s = 0; s < samples; ++s) {
-    const double ph = 2.0 * M_PI * s / samples;
-    basis[0] = 1.0;
-    for (int k = 1; k <= H; ++k) {
-      basis[AftBasis::cos_index(k)] = std::cos(k * ph);
-      basis[AftBasis::sin_index(k)] = std::sin(k * ph);
-    }
     for (int j = 0; j < m; ++j) {
       const Element& e = system_.element(j);
-      const double d = modal.row(j).dot(basis) - eps * e.excitation.value(nu * ph);
-      slopes(j, s) = e.stiffness.value(nu * ph) * dead_zone_slope(d, e.half_gap);
+      const double d = deflection(j, s);
+      slopes(j, s) = grid.stiffness(j, s) * dead_zone_slope(d, e.half_gap);
       if (damper_acts(e, d)) dampers(j, s) = system_.switched_damping()[j];
     }
   }

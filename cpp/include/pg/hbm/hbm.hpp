@@ -16,6 +16,7 @@
 #pragma once
 
 #include <complex>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -108,6 +109,12 @@ class HarmonicBalance final : public ParametricResidual {
   // Outputs, peak-to-peak, regimes of the solution z = [x; lambda].
   HbmPointOutputs outputs(const Eigen::Ref<const Eigen::VectorXd>& z) const;
 
+  // Per element, the smallest and largest deflection over the period on
+  // the output grid (HbmOptions::output_samples), as in outputs(): the
+  // contact set the continuation watches, without the rest of outputs().
+  void deflection_range(const Eigen::Ref<const Eigen::VectorXd>& z, Eigen::VectorXd* min_deflection,
+                        Eigen::VectorXd* max_deflection) const;
+
   // Hill's quadratic eigenproblem (Delta0 + s Delta1 + s^2 Delta2) u = 0 of
   // the perturbation e^{s tau} u(phi) about the solution z: Delta0 = dR/dx
   // (from Evaluate), Delta1 = 2 M d/dtau + C_persistent + the Galerkin
@@ -127,6 +134,20 @@ class HarmonicBalance final : public ParametricResidual {
   Eigen::MatrixXd monodromy(const Eigen::Ref<const Eigen::VectorXd>& z, int samples) const;
 
  private:
+  // The Omega-independent samples of a uniform grid phi_s = 2 pi s / Ns:
+  // the Fourier basis and each element's stiffness and error at nu phi_s.
+  // outputs() and monodromy() evaluate them at every branch point, and the
+  // trigonometric calls were a third of a branch's time (issue 9 profile).
+  struct PhaseGrid {
+    Eigen::MatrixXd synthesis;   // nc x Ns: [1, cos k phi_s, sin k phi_s]
+    Eigen::MatrixXd stiffness;   // m x Ns: k_j(nu phi_s)
+    Eigen::MatrixXd excitation;  // m x Ns: e_j(nu phi_s)
+  };
+  // Built on first use per Ns and kept (a branch asks for one or two Ns).
+  // Like Evaluate's workspaces, not for concurrent use of one object.
+  const PhaseGrid& phase_grid(int samples) const;
+  mutable std::vector<std::pair<int, std::unique_ptr<const PhaseGrid>>> phase_grids_;
+
   // Frequency-domain part: K, C_total, M per harmonic (exact), into r, the
   // x-block of the row-major Jacobian (if jac) and dR/dOmega (if dr_domega).
   // Element forces by the describing functions (ForceModel 2): writes
