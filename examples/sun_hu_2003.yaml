@@ -52,6 +52,7 @@ studies:
     outputs: [X_sd1]
     validate:
       sweep: {points: 36, omega_range: [0.6, 2.0]}
+      shooting: {points: 12}
 
   - name: jump_map_khat
     title: "Jump map (Fig. 7 as a curve): jump frequencies over the stiffness ratio k̂ of mesh rp1"

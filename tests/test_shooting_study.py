@@ -136,3 +136,49 @@ def test_shooting_summary_names_each_failure_with_its_reason() -> None:
     assert row["largest_amplitude_difference"] == 1e-3 and row["amplitude_difference_omega"] == 1.2
     assert row["largest_multiplier_difference"] == pytest.approx(0.01 / 1.49)
     assert row["failures"] == [{"omega": 1.3, "reason": "singular Jacobian at a fold"}]
+
+
+def test_validation_points_are_split_between_stable_and_unstable() -> None:
+    from pgreport.runs.analyses import validation_indices
+
+    stable = np.array([True] * 10 + [False] * 5 + [True] * 10)
+    idx = validation_indices(stable, 6)
+    assert (stable[idx].sum(), (~stable[idx]).sum()) == (3, 3)
+    assert idx[0] == 0 and idx[-1] == 24 and np.all(np.diff(idx) > 0)   # the branch's ends stay
+    # A kind with too few points leaves the rest to the other; no duplicates.
+    idx = validation_indices(stable, 20)
+    assert (~stable[idx]).sum() == 5 and idx.size == 20 and np.unique(idx).size == 20
+    assert validation_indices(np.zeros(8, bool), 3).tolist() == [0, 4, 7]
+    assert validation_indices(stable, 100).size == 25
+
+
+def test_shooting_validates_the_unstable_part_of_a_planetary_branch(tmp_path) -> None:
+    """e = 2, Omega 1.4-1.9: the H = 7 branch is unstable over most of it (stable
+    near 1.70-1.74 and above 1.84).  Half the checked points are unstable ones,
+    which no transient can reach: shooting converges there from the HBM state,
+    agrees in amplitude (H = 7 truncation: a few 1e-6 measured; bound 1e-3,
+    the issue's) and in the multiplier (the HBM point's own monodromy against
+    the shooting one; bound 2e-2 as for the stable case above), and in
+    stability at every point."""
+    study = pg.study_from_dict({
+        "name": "shooting validation e = 2",
+        "model": {"parameter_set": "sun_hu_2003"},
+        "solver": {"hbm": {"harmonics": 7, "omega_range": [1.4, 1.9]}, "linear": {"points": 20}},
+        "outputs": ["X_sd1"],
+        "studies": [{"name": "e", "parameter": "e", "values": [2.0], "validate": {"shooting": {"points": 6}}}],
+        "report": {"output": str(tmp_path / "out"), "pdf": False},
+    })
+    pg.run(study, out=tmp_path / "out", jobs=1, progress=False, report=False)
+    path = next((tmp_path / "out" / "results").rglob("*.h5"))
+    with h5py.File(path, "r") as f:
+        assert f.attrs["status"] == "ok", f.attrs["message"]
+        v = f["validation/shooting"]
+        hbm_stable = v["hbm_stable"][()]
+        assert hbm_stable.sum() == 3 and (~hbm_stable).sum() == 3
+        assert v["converged"][()].all(), v["message"][()]
+        hbm, shot = v["hbm_amplitude/X_sd1"][()], v["shooting_amplitude/X_sd1"][()]
+        assert np.max(np.abs(hbm - shot) / np.abs(shot)) < 1e-3
+        mu_hbm, mu_shot = v["hbm_max_multiplier"][()], v["max_multiplier"][()]
+        assert np.max(np.abs(mu_hbm - mu_shot) / mu_shot) < 2e-2
+        assert (mu_shot[~hbm_stable] > 1.0).all()
+        assert (v["stable"][()] == hbm_stable).all()

@@ -17,6 +17,7 @@ import numpy as np
 from ..branches import crossings, interpolate
 from ..model.models import Model, build_model
 from ..study.schema import SolverSettings, ValidationSpec
+from ..solvers.integrate import StepperOptions
 from .task import CaseTask
 
 __all__ = ["compute_case"]
@@ -160,6 +161,25 @@ def _hbm_max_multiplier(model: Model, branch: Any, settings: SolverSettings, k: 
     return float(mu.max()) if point.converged and point.stability_known and mu.size else float("nan")
 
 
+def _evenly(candidates: np.ndarray, count: int) -> np.ndarray:
+    """`count` entries of `candidates` spread evenly along it (its ends included)."""
+    if count <= 0 or candidates.size == 0:
+        return np.zeros(0, int)
+    picks = np.linspace(0, candidates.size - 1, min(count, candidates.size)).round().astype(int)
+    return candidates[np.unique(picks)]
+
+
+def validation_indices(stable: np.ndarray, points: int) -> np.ndarray:
+    """Branch indices to re-solve by shooting: half of `points` among the
+    stable points and half among the unstable ones (the dashed parts are what
+    the integrator cannot reach and shooting can), each half spread evenly
+    along the branch; a kind with fewer points leaves the rest to the other."""
+    stable_idx, unstable_idx = np.flatnonzero(stable), np.flatnonzero(~stable)
+    n_unstable = min(unstable_idx.size, max(points - min(stable_idx.size, points // 2), 0))
+    n_stable = min(stable_idx.size, points - n_unstable)
+    return np.sort(np.concatenate([_evenly(stable_idx, n_stable), _evenly(unstable_idx, n_unstable)]))
+
+
 def _shooting_validation(model: Model, branch: Any, settings: SolverSettings, points: int,
                          progress: Progress | None) -> dict[str, Any]:
     """HBM branch points re-solved by shooting from the HBM state (stable
@@ -169,9 +189,14 @@ def _shooting_validation(model: Model, branch: Any, settings: SolverSettings, po
     from ..solvers import shooting
 
     names = list(branch.amplitude)
-    n = len(branch.omega)
-    index = np.unique(np.linspace(0, n - 1, min(points, n)).round().astype(int)) if n else np.zeros(0, int)
+    index = validation_indices(np.asarray(branch.stable, dtype=bool), points)
     options = _integrator_options(settings)
+    # Newton on the period map needs the map to its tolerance (1e-9): at a
+    # sweep's rtol 1e-8 / atol 1e-10 it stalls near 2e-5 at e = 2, Omega
+    # 1.705 (a stable orbit; it converges with either tolerance alone, and
+    # at the integrator's own defaults), so never looser than those.
+    stepper = StepperOptions()
+    options["rtol"], options["atol"] = min(options["rtol"], stepper.rtol), min(options["atol"], stepper.atol)
     rows = []
     for count, k in enumerate(index):
         try:
