@@ -175,3 +175,24 @@ def test_shooting_branch_has_the_folds_of_the_hbm_branch() -> None:
     # The middle part between the folds is unstable on both.
     mid = 0.5 * (hf[0] + hf[1])
     assert not np.all(s.stable[np.abs(s.omega - mid) < 0.25 * (hf[1] - hf[0])])
+
+
+def test_brief_separations_between_steps_are_found() -> None:
+    """e = 2, Omega 1.7053: every mesh loses contact once per period for less
+    than 1/256 of it.  A step whose two ends are both in contact can contain
+    that separation; before the integrator searched such steps (the switch
+    rate falls, then rises), a sweep's tolerances (rtol 1e-8, atol 1e-10)
+    missed it for some starting states and not others, and shooting stalled
+    at a residual of 2e-5.  Now it converges, with the same events per period
+    and the same amplitude as at rtol 1e-11 (within 1e-7: the looser rtol)."""
+    from pgreport.study.paths import apply
+
+    model = pg.PlanetaryModel(apply(pg.parameters.sun_hu_2003(), "e", 2.0))
+    omega = 1.7053
+    guess = np.asarray(pg.hbm.solve(model, omega, harmonics=7).z)
+    loose = pg.shooting.solve(model, omega, guess=guess, rtol=1e-8, atol=1e-10)
+    tight = pg.shooting.solve(model, omega, guess=guess, rtol=1e-11, atol=1e-13)
+    assert loose.status == tight.status == "periodic", loose.message
+    assert loose.events == tight.events
+    assert all(e["contact_loss"] == 1 for e in tight.events.values())
+    assert loose.amplitude["X_sd1"] == pytest.approx(tight.amplitude["X_sd1"], rel=1e-7)

@@ -191,10 +191,9 @@ def _shooting_validation(model: Model, branch: Any, settings: SolverSettings, po
     names = list(branch.amplitude)
     index = validation_indices(np.asarray(branch.stable, dtype=bool), points)
     options = _integrator_options(settings)
-    # Newton on the period map needs the map to its tolerance (1e-9): at a
-    # sweep's rtol 1e-8 / atol 1e-10 it stalls near 2e-5 at e = 2, Omega
-    # 1.705 (a stable orbit; it converges with either tolerance alone, and
-    # at the integrator's own defaults), so never looser than those.
+    # Newton on the period map stops at |x(T) - x0| <= 1e-9: the map must be
+    # at least that accurate, so never looser than the integrator's own
+    # defaults (a sweep's rtol is 1e-8).
     stepper = StepperOptions()
     options["rtol"], options["atol"] = min(options["rtol"], stepper.rtol), min(options["atol"], stepper.atol)
     rows = []

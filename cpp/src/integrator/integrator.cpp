@@ -72,6 +72,8 @@ RkIntegrator::RkIntegrator(OdeProblem& problem, const StepperOptions& options)
   g_old_.setZero(m);
   g_new_.setZero(m);
   g_tmp_.setZero(m);
+  rate_old_.setZero(m);
+  rate_new_.setZero(m);
 }
 
 void RkIntegrator::reset(double t, const Eigen::VectorXd& y, double h_guess) {
@@ -80,7 +82,10 @@ void RkIntegrator::reset(double t, const Eigen::VectorXd& y, double h_guess) {
   y_ = y;
   problem_.rhs(t_, y_, k_.col(0));
   ++counters_.rhs_evaluations;
-  if (g_old_.size() > 0) problem_.switch_values(t_, y_, g_old_);
+  if (g_old_.size() > 0) {
+    problem_.switch_values(t_, y_, g_old_);
+    has_rates_ = problem_.switch_rates(t_, y_, rate_old_);
+  }
   h_ = h_guess > 0.0 ? h_guess : options_.first_step;
 }
 
@@ -210,6 +215,33 @@ double RkIntegrator::locate_switch(int k, double t_new) {
   return t_old_;  // never inside: the trajectory leaves the region at once
 }
 
+// A dip of g_k below 0 and back inside the step, both ends inside the
+// region: where g_k falls at t_old and rises at t_new, its minimum on the
+// interpolant is located (root of the rate) and, if it lies below 0, the
+// first crossing before it is returned; t_new + 1 otherwise.  Missed, such
+// a brief separation near grazing leaves the period map discontinuous:
+// shooting at a sweep's rtol 1e-8 stalled at a residual of 2e-5 (e = 2,
+// Omega = 1.705, a contact loss of under 1/256 of the period per mesh).
+double RkIntegrator::hidden_switch(int k, double t_new) {
+  const double none = t_new + 1.0;
+  if (!(rate_old_[k] < 0.0 && rate_new_[k] > 0.0)) return none;
+  const auto rate = [&](double t) {
+    interpolate(t, y_tmp_);
+    problem_.switch_rates(t, y_tmp_, g_tmp_);
+    return g_tmp_[k];
+  };
+  const auto g = [&](double t) {
+    interpolate(t, y_tmp_);
+    problem_.switch_values(t, y_tmp_, g_tmp_);
+    return g_tmp_[k];
+  };
+  const double xtol = 4.0 * kEps * std::max(1.0, std::abs(t_new));
+  const double t_min = illinois_root(rate, t_old_, rate_old_[k], t_new, rate_new_[k], xtol);
+  const double g_min = g(t_min);
+  if (!(g_min < 0.0)) return none;
+  return illinois_root(g, t_old_, g_old_[k], t_min, g_min, xtol);
+}
+
 void RkIntegrator::accept_with_switches(double t_new,
                                         const Observer& observer) {
   ++counters_.steps;
@@ -218,11 +250,19 @@ void RkIntegrator::accept_with_switches(double t_new,
   std::vector<int> candidates;
   if (g_new_.size() > 0) {
     problem_.switch_values(t_new, y_new_, g_new_);
+    if (has_rates_) problem_.switch_rates(t_new, y_new_, rate_new_);
     for (int k = 0; k < g_new_.size(); ++k) {
       if (g_new_[k] < 0.0) {
         candidates.push_back(k);
         roots.push_back(locate_switch(k, t_new));
         t_switch = std::min(t_switch, roots.back());
+      } else if (has_rates_ && g_old_[k] > 0.0) {
+        const double root = hidden_switch(k, t_new);
+        if (root < t_new) {
+          candidates.push_back(k);
+          roots.push_back(root);
+          t_switch = std::min(t_switch, root);
+        }
       }
     }
   }
@@ -232,6 +272,7 @@ void RkIntegrator::accept_with_switches(double t_new,
     y_.swap(y_new_);
     k_.col(0) = k_.col(tab_.stages);
     g_old_.swap(g_new_);
+    rate_old_.swap(rate_new_);
     return;
   }
   // Several meshes may cross together (in-phase planets): switch all whose

@@ -121,6 +121,24 @@ void SystemOde::switch_values(double t,
   }
 }
 
+bool SystemOde::switch_rates(double t, const Eigen::Ref<const Eigen::VectorXd>& y,
+                             Eigen::Ref<Eigen::VectorXd> rates) {
+  const double theta = omega_ * t;
+  for (int j = 0; j < m_; ++j) {
+    const double rho = g_t_.row(j).dot(y.segment(n_, n_)) - omega_ * system_.element(j).excitation.derivative(theta);
+    const double b = gaps_[j];
+    double upper = 0.0, lower = 0.0;  // inactive boundaries do not move
+    if (b > 0.0) {
+      if (modes_[j] == 1) upper = rho;
+      if (modes_[j] == 0) { upper = -rho; lower = rho; }
+      if (modes_[j] == -1) lower = -rho;
+    }
+    rates[2 * j] = upper;
+    rates[2 * j + 1] = lower;
+  }
+  return true;
+}
+
 void SystemOde::on_switch(double, Eigen::Ref<Eigen::VectorXd> y,
                           const std::vector<int>& crossed) {
   for (int k : crossed) {

@@ -38,6 +38,15 @@ class OdeProblem {
   virtual void switch_values(double /*t*/,
                              const Eigen::Ref<const Eigen::VectorXd>& /*y*/,
                              Eigen::Ref<Eigen::VectorXd> /*g*/) {}
+  // Optional: dg_k/dt along the flow at (t, y), from the state alone (true),
+  // e.g. switches on positions, whose rates are velocities.  With it, a
+  // step whose ends are both inside the region but where g_k falls and
+  // rises again is searched for a dip across 0 (two crossings that no
+  // sign change at the step ends shows: a brief separation near grazing).
+  virtual bool switch_rates(double /*t*/, const Eigen::Ref<const Eigen::VectorXd>& /*y*/,
+                            Eigen::Ref<Eigen::VectorXd> /*rates*/) {
+    return false;
+  }
   // The functions in `crossed` changed sign at t (state y): update the mode.
   // y may be changed (a jump map, e.g. a saltation matrix applied to
   // carried tangent vectors); integration restarts from it.
@@ -123,6 +132,7 @@ class RkIntegrator {
   double initial_step(double t_end);
   void build_dense();
   double locate_switch(int k, double t_new);
+  double hidden_switch(int k, double t_new);
   void accept_with_switches(double t_new, const Observer& observer);
 
   OdeProblem& problem_;
@@ -132,6 +142,8 @@ class RkIntegrator {
   int n_;
   double t_ = 0.0, h_ = 0.0;
   Eigen::VectorXd y_, y_new_, y_tmp_, scale_, err_, g_old_, g_new_, g_tmp_;
+  Eigen::VectorXd rate_old_, rate_new_;  // dg/dt at the step's ends (if the problem has them)
+  bool has_rates_ = false;
   Eigen::MatrixXd k_;  // n x total_stages; column 0 = f(t, y) (FSAL)
   // Current step for dense output.
   double t_old_ = 0.0, h_step_ = 0.0;

@@ -55,6 +55,10 @@ class SystemOde : public OdeProblem {
   int num_switches() const override { return frozen_ ? 2 * m_ : 0; }
   void switch_values(double t, const Eigen::Ref<const Eigen::VectorXd>& y,
                      Eigen::Ref<Eigen::VectorXd> g) override;
+  // Rates of the switch_values: +-(g_j^T q' - Omega e_j'(Omega t)), from the
+  // velocities in y.  Call after switch_values at the same (t, y).
+  bool switch_rates(double t, const Eigen::Ref<const Eigen::VectorXd>& y,
+                    Eigen::Ref<Eigen::VectorXd> rates) override;
   void on_switch(double t, Eigen::Ref<Eigen::VectorXd> y,
                  const std::vector<int>& crossed) override;
 
