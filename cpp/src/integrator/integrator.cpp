@@ -224,7 +224,13 @@ double RkIntegrator::locate_switch(int k, double t_new) {
 // Omega = 1.705, a contact loss of under 1/256 of the period per mesh).
 double RkIntegrator::hidden_switch(int k, double t_new) {
   const double none = t_new + 1.0;
-  if (!(rate_old_[k] < 0.0 && rate_new_[k] > 0.0)) return none;
+  const double r0 = rate_old_[k], r1 = rate_new_[k], h = t_new - t_old_;
+  if (!(r0 < 0.0 && r1 > 0.0)) return none;
+  // Near its minimum g is convex over a step (many steps per oscillation),
+  // so it stays above both end tangents: if they meet above 0, no dip
+  // reaches 0 and the search (once per period per contact) is skipped.
+  const double s = (g_new_[k] - g_old_[k] - r1 * h) / (r0 - r1);
+  if (g_old_[k] + r0 * s > 0.0) return none;
   const auto rate = [&](double t) {
     interpolate(t, y_tmp_);
     problem_.switch_rates(t, y_tmp_, g_tmp_);
