@@ -28,11 +28,25 @@ def test_stable_planetary_points_match_our_integrator(omega):
 
 
 def test_hbm_unstable_planetary_point_is_left_by_our_integrator():
+    """Omega = 0.938, e = 0.5: the HBM orbit is unstable (|mu| = 1.151; shooting
+    from it converges to the same orbit: amplitude within 5e-6 at H = 9, 1e-8
+    at H = 25, the same
+    multiplier).  The integrator started on it leaves it: it settles on a
+    second, stable orbit 1 % away (amplitude 0.4988 against 0.4941, |mu| = 0.990
+    by shooting from its end state), or on non-periodic motion."""
     model = planetary(0.5)
     p = pg.hbm.solve(model, 0.938, harmonics=9)
     assert p.converged and not p.stable
+    unstable = pg.shooting.solve(model, 0.938, guess=np.asarray(p.z), rtol=1e-11, atol=1e-13)
+    assert unstable.status == "periodic" and unstable.stable is False
+    assert unstable.amplitude["X_sd1"] == pytest.approx(p.amplitude["X_sd1"], rel=1e-4)  # H = 9: 5e-6
     s = integrate.steady_state(model, 0.938, y0=orbit_state(p, model.system.dofs, 9), rtol=1e-10, atol=1e-12)
-    assert abs(s.amplitude["X_sd1"] - p.amplitude["X_sd1"]) > 0.02 * p.amplitude["X_sd1"] or not s.periodic
+    if s.periodic:
+        # Away from the unstable orbit by far more than the integrator's own
+        # accuracy (1e-8 here), and onto an orbit that is stable.
+        assert abs(s.amplitude["X_sd1"] - unstable.amplitude["X_sd1"]) > 1e-3 * unstable.amplitude["X_sd1"]
+        landed = pg.shooting.solve(model, 0.938, guess=s.final_state, rtol=1e-11, atol=1e-13)
+        assert landed.status == "periodic" and landed.stable is True
 
 
 def test_gear_pair_folds_bracket_our_integrator_jumps():
@@ -45,7 +59,11 @@ def test_gear_pair_folds_bracket_our_integrator_jumps():
     # The lower branch ends at a fold sweeping up, the right branch sweeping down.
     up = next(f for f in branch.folds if f.sweep == "up" and 0.55 < f.omega < 0.7)
     down = next(f for f in branch.folds if f.sweep == "down" and 0.4 < f.omega < 0.47)
-    grid = np.arange(0.30, 0.70, 0.005)
+    # Grid points at least 1e-3 from both folds (0.4350, 0.6189): 1e-5 from a
+    # fold the orbit's multiplier is 1 - O(1e-3) and its basin vanishes, so
+    # whether a sweep point there still holds the branch is up to its
+    # transient (the grid from 0.30 had a point 9.9e-6 above 0.43499).
+    grid = np.arange(0.3025, 0.70, 0.005)
     for direction, fold in (("up", up), ("down", down)):
         jumps = integrate.sweep(model, grid, direction=direction, rtol=1e-9, atol=1e-11).jumps_of("x")
         assert any(min(j.omega_from, j.omega_to) - 1e-9 <= fold.omega <= max(j.omega_from, j.omega_to) + 1e-9
