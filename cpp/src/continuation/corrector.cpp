@@ -46,6 +46,10 @@ class AugmentedCost final : public ceres::CostFunction {
     double* jac = (jacobians != nullptr) ? jacobians[0] : nullptr;
     if (!residual_.Evaluate(z, residuals, jac)) return false;
     const Eigen::Map<const Eigen::VectorXd> zv(z, n_ + 1);
+    if (jac != nullptr) {  // kept for the tangent at the solution (last_jacobian)
+      last_z_ = zv;
+      last_jacobian_ = Eigen::Map<const Eigen::VectorXd>(jac, static_cast<Eigen::Index>(n_) * (n_ + 1));
+    }
     if (radius_ > 0.0) {
       double q = 0.0;
       for (int i = 0; i <= n_; ++i) q += direction_[i] * (zv[i] - reference_[i]) * (zv[i] - reference_[i]);
@@ -66,9 +70,21 @@ class AugmentedCost final : public ceres::CostFunction {
     return std::isfinite(residuals[n_]);
   }
 
+  // dR/dz (row-major n x (n+1), the residual contract's layout) of the last
+  // Jacobian evaluation, if it was at exactly z.
+  bool last_jacobian(const Eigen::Ref<const Eigen::VectorXd>& z, double* jacobian) const {
+    if (last_z_.size() != z.size() || last_z_ != z) return false;
+    std::copy(last_jacobian_.data(), last_jacobian_.data() + last_jacobian_.size(), jacobian);
+    return true;
+  }
+
  private:
   ParametricResidual& residual_;
   int n_;
+  // Ceres evaluates the Jacobian at every accepted iterate, the solution
+  // included: the continuation's tangent there reuses it (an evaluation of
+  // the residual's Jacobian per point saved).
+  mutable Eigen::VectorXd last_z_, last_jacobian_;
   Eigen::VectorXd reference_;
   Eigen::VectorXd direction_;
   double radius_ = 0.0;
@@ -193,6 +209,10 @@ Corrector::Corrector(ParametricResidual& residual, const CorrectorOptions& optio
 Corrector::~Corrector() = default;
 
 int Corrector::size() const { return impl_->n + 1; }
+
+bool Corrector::last_jacobian(const Eigen::Ref<const Eigen::VectorXd>& z, double* jacobian) const {
+  return impl_->cost->last_jacobian(z, jacobian);
+}
 
 void Corrector::set_weights(const Eigen::Ref<const Eigen::VectorXd>& weights) {
   if (weights.size() != impl_->n + 1 || !(weights.minCoeff() > 0.0)) {

@@ -61,8 +61,10 @@ double Tracer::distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) cons
 
 // [dR/dz; (W t_prev)^T] t = e_{n+1}, normalised in the W norm.
 bool Tracer::tangent(const Eigen::VectorXd& z, const Eigen::VectorXd& t_prev, Eigen::VectorXd* t) {
-  if (!residual_.Evaluate(z.data(), res_.data(), jac_.data())) return false;
-  out_.jacobian_evaluations += 1;
+  if (!corrector_.last_jacobian(z, jac_.data())) {
+    if (!residual_.Evaluate(z.data(), res_.data(), jac_.data())) return false;
+    out_.jacobian_evaluations += 1;
+  }
   bordered_.topRows(n_) = jac_;
   bordered_.row(n_) = weights_.cwiseProduct(t_prev).transpose();
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n_ + 1);

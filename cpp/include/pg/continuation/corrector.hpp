@@ -76,6 +76,11 @@ class Corrector {
                                   const Eigen::Ref<const Eigen::VectorXd>& center,
                                   const Eigen::Ref<const Eigen::VectorXd>& weights, double radius);
 
+  // dR/dz at z (row-major n x (n+1), ParametricResidual's layout) if the
+  // last Jacobian the corrector evaluated was at exactly z (as at the
+  // solution of a converged solve); false otherwise.
+  bool last_jacobian(const Eigen::Ref<const Eigen::VectorXd>& z, double* jacobian) const;
+
   // Fixed-parameter solve: lambda held at z[n].
   CorrectorResult solve_at_fixed_parameter(Eigen::Ref<Eigen::VectorXd> z);
 
