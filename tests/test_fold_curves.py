@@ -398,10 +398,6 @@ def test_period_two_branch_agrees_with_integration(period_doubling):
     assert abs(half - br.half_amplitude["x"][k]) < 2e-3 * br.half_amplitude["x"][k]
 
 
-@pytest.mark.xfail(strict=False, reason=(
-    "since the certified branch follower (issue 9) landed, the one-parameter branch at Fa = 0.17 flags no "
-    "change of its period-doubling instability next to the curve's point at Omega = 1.40997, so "
-    "locate_period_doublings finds nothing there; to be fixed with the follower's bifurcation detection"))
 def test_period_doubling_curve_passes_through_branch_period_doublings():
     """track_folds(kind="period_doubling") continues the period doubling in
     Fa: at every grid value with one, the curve is at the period doubling

@@ -128,9 +128,10 @@ class HarmonicBalance final : public ParametricResidual {
   //   M p'' + C(tau) p' + (K + sum_j k_j(theta) f_j'(delta_j(tau)) g_j g_j^T) p = 0
   // (C(tau) = C_persistent + sum_j c_j chi_j(tau) g_j g_j^T, with the
   // saltation matrix of a switched damper where its contact changes)
-  // about the solution z over one response period, the contact stiffness
-  // sampled at `samples` uniform phases and held over each interval,
-  // propagated by a 6th-order Taylor series of exp(h A) (|h A| << 1).
+  // about the solution z over one response period: the period cut at
+  // `samples` uniform phases and at the located crossings of +-b_j between
+  // them (one contact state per piece), each piece integrated by the
+  // fourth-order Magnus method (monodromy.cpp).
   Eigen::MatrixXd monodromy(const Eigen::Ref<const Eigen::VectorXd>& z, int samples) const;
 
  private:

@@ -1,0 +1,168 @@
+// Monodromy matrices of the linearised equation about an HBM solution and
+// of the all-in-contact linear time-varying system.
+//
+// The period is cut at the uniform sample phases and, between them, at the
+// located crossings of +-b_j of every element's deflection, so that each
+// piece has one contact state; on a piece the smooth part (the stiffness
+// ripple k_j(theta)) is integrated by the fourth-order Magnus method with
+// two Gauss points (Iserles & Norsett 1999), exp(Omega) by a Taylor-Horner
+// series.  Holding the contact stiffness per uniform sample instead is
+// first order in the sample step at every contact change: ~2e-2 in the
+// multiplier at 512 samples, enough to flag a period doubling on the wrong
+// side of a branch point.
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "pg/hbm/hbm.hpp"
+#include "pg/system/numerics.hpp"
+
+namespace pg {
+namespace {
+
+// One piece [a, b] of the response phase with its contact state: chi[j]
+// (1: the dead zone's slope is 1, 0: in the gap) and damper[j] (c_j of a
+// damper acting only in contact, 0 otherwise).
+struct Piece {
+  double a = 0.0, b = 0.0;
+  Eigen::VectorXd chi, damper;
+};
+
+// exp(X) Y by a Taylor-Horner series of 12 terms (|X| < 1 here: the pieces
+// are at most one sample step long).
+Eigen::MatrixXd exp_times(const Eigen::MatrixXd& x, const Eigen::MatrixXd& y) {
+  Eigen::MatrixXd term = y;
+  for (int k = 12; k >= 1; --k) term = y + (x * term) / k;
+  return term;
+}
+
+// Fundamental matrix over the response period `period` (2 pi of phase):
+// on each piece, A(phi) = [[0, I], [-M^-1 (K + sum_j k_j(phi) chi_j g_j g_j^T),
+// -M^-1 (C + sum_j c_j g_j g_j^T)]] with k_j from `stiffness(j, phi)`;
+// where a switched damper changes between pieces, the saltation matrix
+// S = I - [0, 0; M^-1 g_j Delta c g_j^T, 0] (integrator/ode.hpp).
+template <class Stiffness>
+Eigen::MatrixXd propagate(const System& system, double period, const std::vector<Piece>& pieces,
+                          const Stiffness& stiffness) {
+  const int n = system.dofs(), m = system.num_elements();
+  const Eigen::MatrixXd minv = system.mass_factor().solve(Eigen::MatrixXd::Identity(n, n));
+  const Eigen::MatrixXd& G = system.directions();
+  const Eigen::MatrixXd minv_g = -minv * G;
+  const Eigen::MatrixXd D0 = -minv * system.persistent_damping();
+  const Eigen::MatrixXd B0 = -minv * system.stiffness();
+  const double time_per_phase = period / (2.0 * M_PI);
+  const double gauss = std::sqrt(3.0) / 6.0;
+  Eigen::MatrixXd phi = Eigen::MatrixXd::Identity(2 * n, 2 * n);
+  Eigen::MatrixXd a1 = Eigen::MatrixXd::Zero(2 * n, 2 * n), a2 = a1;
+  a1.topRightCorner(n, n).setIdentity();
+  a2.topRightCorner(n, n).setIdentity();
+  for (size_t p = 0; p < pieces.size(); ++p) {
+    const Piece& pc = pieces[p];
+    const Piece& prev = pieces[p == 0 ? pieces.size() - 1 : p - 1];
+    Eigen::MatrixXd D = D0;
+    for (int j = 0; j < m; ++j) {
+      if (pc.damper[j] != 0.0) D.noalias() += (pc.damper[j] * minv_g.col(j)) * G.col(j).transpose();
+      const double jump = pc.damper[j] - prev.damper[j];
+      // minv_g = -M^-1 G: Phi_v += jump (-M^-1 g_j) g_j^T Phi_q.
+      if (jump != 0.0) phi.bottomRows(n) += (jump * minv_g.col(j)) * (G.col(j).transpose() * phi.topRows(n));
+    }
+    const double len = pc.b - pc.a, h = len * time_per_phase;
+    for (int g = 0; g < 2; ++g) {
+      Eigen::MatrixXd& a = g == 0 ? a1 : a2;
+      const double ph = pc.a + len * (0.5 + (g == 0 ? -gauss : gauss));
+      Eigen::MatrixXd B = B0;
+      for (int j = 0; j < m; ++j) {
+        const double k = pc.chi[j] * stiffness(j, ph);
+        if (k != 0.0) B.noalias() += (k * minv_g.col(j)) * G.col(j).transpose();
+      }
+      a.bottomLeftCorner(n, n) = B;
+      a.bottomRightCorner(n, n) = D;
+    }
+    // Fourth-order Magnus: h/2 (A1 + A2) + sqrt(3) h^2 / 12 [A2, A1].
+    const Eigen::MatrixXd x = 0.5 * h * (a1 + a2) + (std::sqrt(3.0) / 12.0) * h * h * (a2 * a1 - a1 * a2);
+    phi = exp_times(x, phi);
+  }
+  return phi;
+}
+
+}  // namespace
+
+Eigen::MatrixXd HarmonicBalance::monodromy(const Eigen::Ref<const Eigen::VectorXd>& z,
+                                           int samples) const {
+  const int n = dofs_, m = elements_, H = harmonics(), nu = options_.subharmonic;
+  const double lambda = z[n * nc_];
+  const double omega = omega_at(lambda), eps = scale_at(lambda);
+  const Eigen::Map<const Eigen::MatrixXd> Q(z.data(), n, nc_);
+  const Eigen::MatrixXd modal = system_.directions().transpose() * Q;  // m x nc
+  Eigen::VectorXd basis(nc_);
+  // Deflection of element j at response phase ph (Eq. of MODEL.md section 2).
+  auto deflection = [&](int j, double ph) {
+    basis[0] = 1.0;
+    for (int k = 1; k <= H; ++k) {
+      basis[AftBasis::cos_index(k)] = std::cos(k * ph);
+      basis[AftBasis::sin_index(k)] = std::sin(k * ph);
+    }
+    return modal.row(j).dot(basis) - eps * system_.element(j).excitation.value(nu * ph);
+  };
+  // Cuts: the sample phases and the crossings of +-b_j between them.
+  const double step = 2.0 * M_PI / samples;
+  Eigen::MatrixXd d(m, samples + 1);
+  for (int s = 0; s <= samples; ++s) {
+    for (int j = 0; j < m; ++j) d(j, s) = deflection(j, s * step);
+  }
+  std::vector<double> cuts;
+  cuts.reserve(static_cast<size_t>(samples + 4 * m + 1));
+  for (int s = 0; s < samples; ++s) {
+    cuts.push_back(s * step);
+    for (int j = 0; j < m; ++j) {
+      const double b = system_.element(j).half_gap;
+      for (const double level : {b, -b}) {
+        const double f0 = d(j, s) - level, f1 = d(j, s + 1) - level;
+        if (f0 * f1 >= 0.0) continue;
+        cuts.push_back(illinois_root([&](double ph) { return deflection(j, ph) - level; }, s * step, f0,
+                                     (s + 1) * step, f1, 1e-15 * step));
+      }
+    }
+  }
+  std::sort(cuts.begin(), cuts.end());
+  cuts.push_back(2.0 * M_PI);
+  std::vector<Piece> pieces;
+  pieces.reserve(cuts.size());
+  for (size_t k = 0; k + 1 < cuts.size(); ++k) {
+    if (!(cuts[k + 1] > cuts[k])) continue;
+    Piece pc;
+    pc.a = cuts[k];
+    pc.b = cuts[k + 1];
+    pc.chi.resize(m);
+    pc.damper.resize(m);
+    for (int j = 0; j < m; ++j) {
+      const Element& e = system_.element(j);
+      const double dm = deflection(j, 0.5 * (pc.a + pc.b));
+      pc.chi[j] = dead_zone_slope(dm, e.half_gap);
+      pc.damper[j] = damper_acts(e, dm) ? system_.switched_damping()[j] : 0.0;
+    }
+    pieces.push_back(std::move(pc));
+  }
+  return propagate(system_, 2.0 * M_PI * nu / omega, pieces,
+                   [&](int j, double ph) { return system_.element(j).stiffness.value(nu * ph); });
+}
+
+Eigen::MatrixXd contact_monodromy(const System& system, double omega, int samples) {
+  if (!(omega > 0.0) || samples < 8) throw std::invalid_argument("contact_monodromy: omega > 0, samples >= 8");
+  const int m = system.num_elements();
+  // All in contact: every damper acts, no saltation.
+  std::vector<Piece> pieces(static_cast<size_t>(samples));
+  for (int s = 0; s < samples; ++s) {
+    Piece& pc = pieces[static_cast<size_t>(s)];
+    pc.a = 2.0 * M_PI * s / samples;
+    pc.b = 2.0 * M_PI * (s + 1) / samples;
+    pc.chi = Eigen::VectorXd::Ones(m);
+    pc.damper = system.switched_damping();
+  }
+  return propagate(system, 2.0 * M_PI / omega, pieces,
+                   [&](int j, double ph) { return system.element(j).stiffness.value(ph); });
+}
+
+}  // namespace pg
