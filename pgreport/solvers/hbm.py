@@ -38,6 +38,7 @@ __all__ = [
     "FoldSettings",
     "continuation",
     "continuation_in_excitation",
+    "locate_neimark_sackers",
     "locate_period_doublings",
     "parametric_instability",
     "period_two_branch",
@@ -239,6 +240,9 @@ class Branch:
     diagnostics: dict[str, float] = field(default_factory=dict)
     # Per point: stability computed (stable is False where it is not).
     stability_known: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=bool), repr=False)
+    # Per point: the Floquet multipliers (points x 2 dofs, by descending
+    # modulus; empty rows where stability was not computed).
+    floquet_multipliers: list[np.ndarray] = field(default_factory=list, repr=False)
 
     def __len__(self) -> int:
         return len(self.omega)
@@ -398,6 +402,7 @@ def _run(model, o, copt, stability, output: str | None, progress, cover_range: b
         stable=stable,
         stability_known=np.array([p.stability_known for p in points], dtype=bool),
         instability=np.array([p.instability for p in points], dtype=object),
+        floquet_multipliers=[p.floquet_multipliers for p in points],
         iterations=np.array([p.iterations for p in points], dtype=int),
         residual_norm=np.array([p.residual_norm for p in points]),
         folds=folds, stop_reason=reasons[-1], message="; ".join(r.message for r in runs),
@@ -535,4 +540,5 @@ def parametric_instability(model, omega, khat, samples: int = 512) -> Parametric
 # Two-parameter continuation and period doubling build on the branches above;
 # they are part of the public pg.hbm API (issue 10).
 from .fold_curves import FoldCurve, FoldCurves, FoldSettings, track_folds  # noqa: E402
+from .neimark_sacker import locate_neimark_sackers  # noqa: E402
 from .period_doubling import locate_period_doublings, period_two_branch  # noqa: E402

@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import _core
+from .chord import refine_on_chord
 
 __all__ = ["PeriodDoubling", "PeriodTwoBranch", "locate_period_doublings", "period_two_branch"]
 
@@ -95,38 +96,6 @@ class _PdTest:
         return float(np.linalg.solve(m, rhs)[n])
 
 
-def _refine(solve, test: _PdTest, tol: float, max_iterations: int):
-    """Safeguarded secant on g(s) = test(solve(s).z) over the chord s in
-    [0, 1] between two branch points (the secant point kept 5 % inside the
-    bracket), to |g| <= tol max|g(ends)| or a bracket of 1e-13."""
-    a, b = 0.0, 1.0
-    pa, pb = solve(a), solve(b)
-    if not (pa.converged and pb.converged):
-        return None, 0
-    test.b = None
-    fa, fb = test(np.asarray(pa.z)), test(np.asarray(pb.z))
-    if fa * fb > 0:
-        return None, 0
-    scale = max(abs(fa), abs(fb))
-    best, fbest = (pa, fa) if abs(fa) < abs(fb) else (pb, fb)
-    for it in range(1, max_iterations + 1):
-        if abs(fbest) <= tol * scale or b - a < 1e-13:
-            return best, it
-        s = (a * fb - b * fa) / (fb - fa)
-        s = min(max(s, a + 0.05 * (b - a)), b - 0.05 * (b - a)) if b - a > 1e-6 else s
-        p = solve(s)
-        if not p.converged:
-            return None, it
-        f = test(np.asarray(p.z))
-        if abs(f) < abs(fbest):
-            best, fbest = p, f
-        if f * fa < 0:
-            b, fb = s, f
-        else:
-            a, fa = s, f
-    return None, max_iterations
-
-
 def locate_period_doublings(model, branch, *, tol: float = 1e-10, max_iterations: int = 60,
                             stability_samples: int = 2048) -> list[PeriodDoubling]:
     """Period doublings between consecutive points of ``branch`` (from
@@ -150,7 +119,8 @@ def locate_period_doublings(model, branch, *, tol: float = 1e-10, max_iterations
         def solve(s: float, i: int = i):
             z = (1 - s) * branch.z[i] + s * branch.z[i + 1]
             return hbm.solve(model, float(z[-1]), branch.harmonics, guess=z, stability=False)
-        best, it = _refine(solve, test, tol, max_iterations)
+        test.b = None
+        best, it = refine_on_chord(solve, lambda p: test(np.asarray(p.z)), tol, max_iterations)
         if best is None:
             continue
         sv = np.linalg.svd(test.block(np.asarray(best.z)), compute_uv=False)
