@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import pgreport as pg
+from floquet_reference import variational_multipliers
 from pgreport import _core
 from pgreport.solvers import fold_curves as fcm
 from pgreport.solvers.fold_system import FoldSystem, parameter_derivative
@@ -354,27 +355,31 @@ def period_doubling():
 
 
 def test_period_doubling_is_located_where_a_multiplier_crosses_minus_one(period_doubling):
-    """The HBM condition (odd block of the nu = 2 Jacobian singular, to
-    1e-10 of its bracket values) against the branch's monodromy: the two
-    neighbouring branch points have multipliers on both sides of -1 and the
-    located point's multiplier is -1 within 2e-3: the HBM condition is a
-    truncated Hill determinant and the monodromy (contact stiffness held
-    per sample) is noisy at ~1e-3 along the branch, so the monodromy cannot
-    resolve 1e-6; the HBM condition is refined to 1e-10 instead."""
+    """Two conditions, each refined on its own: the HBM one (odd block of
+    the nu = 2 Jacobian singular, to 1e-10 of its bracket values: what the
+    PD curves continue) and the monodromy's (a real multiplier at -1).  At
+    the monodromy's point, the variational equation integrated by scipy
+    has a real multiplier at -1 within 1e-6; the neighbouring branch points
+    have different numbers of real multipliers below -1; the HBM point is
+    a truncated Hill determinant, its multiplier within 2e-3 of -1 and its
+    Omega within 1e-3 of the monodromy's at H = 5."""
     from pgreport.solvers import period_doubling as pdm
+    from pgreport.solvers.multipliers import real_beyond_minus_one
 
     g, b, pds = period_doubling
     pd = min(pds, key=lambda p: abs(p.omega - 1.6))
     assert abs(pd.multiplier + 1) < 2e-3 and abs(pd.multiplier.imag) < 1e-9, pd.multiplier
-    om = b.omega
-    k = next(k for k in range(len(om) - 1) if min(om[k], om[k + 1]) <= pd.omega <= max(om[k], om[k + 1])
-             and (b.instability[k] == "period-doubling") != (b.instability[k + 1] == "period-doubling"))
-    st = pg.hbm.StabilitySettings(monodromy_samples=2048)
-    ends = [pdm._critical(pg.hbm.solve(g, float(om[j]), 5, guess=b.z[j], stability_settings=st)) for j in (k, k + 1)]
-    assert ends[0] * ends[1] < 0, ends
     test = pdm._PdTest(g, 5)
     sv = np.linalg.svd(test.block(pd.z), compute_uv=False)
     assert sv[-1] < 1e-8 * sv[0]
+    assert abs(pd.monodromy_omega - pd.omega) < 1e-3, (pd.monodromy_omega, pd.omega)
+    mu = variational_multipliers(g, pd.monodromy_z, 5)
+    k = int(np.argmin(np.abs(mu + 1)))
+    assert abs(mu[k] + 1) < 1e-6 and abs(mu[k].imag) < 1e-9, mu
+    om = b.omega
+    j = next(j for j in range(len(om) - 1) if min(om[j], om[j + 1]) <= pd.monodromy_omega <= max(om[j], om[j + 1]))
+    counts = [real_beyond_minus_one(b.floquet_multipliers[i]) for i in (j, j + 1)]
+    assert counts[0] != counts[1], counts
 
 
 def test_period_two_branch_agrees_with_integration(period_doubling):
@@ -402,7 +407,8 @@ def test_period_doubling_curve_passes_through_branch_period_doublings():
     """track_folds(kind="period_doubling") continues the period doubling in
     Fa: at every grid value with one, the curve is at the period doubling
     located on that value's own branch (to 1e-6 in Omega), and the
-    monodromy there has a multiplier at -1 (to its sampling error)."""
+    monodromy there has a multiplier at -1 (to the HBM truncation, 5e-3);
+    the monodromy's own period doubling has one at -1 within 1e-6."""
     from pgreport.solvers import period_doubling as pdm
 
     om_range = (1.3, 2.0)
@@ -424,5 +430,7 @@ def test_period_doubling_curve_passes_through_branch_period_doublings():
             assert abs(om - pd.omega) < 1e-6, (p, om, pd.omega)
             mu = np.asarray(pg.hbm.solve(g, float(om), 5, guess=z, stability_settings=st).floquet_multipliers)
             assert np.abs(mu + 1).min() < 5e-3, mu
+            # ... and the monodromy's own period doubling next to it: -1 within 1e-6 by scipy.
+            assert np.abs(variational_multipliers(g, pd.monodromy_z, 5) + 1).min() < 1e-6
             checked += 1
     assert checked >= 5

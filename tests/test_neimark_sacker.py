@@ -6,43 +6,15 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
 
 import pgreport as pg
-from pgreport.solvers.neimark_sacker import complex_outside
+from floquet_reference import orbit as _orbit, variational_multipliers as _variational_multipliers
+from pgreport.solvers.multipliers import complex_outside
 
 H = 5
 #: The planetary defaults (e = 2, paper load): a complex pair leaves the unit
 #: circle near Omega = 1.85 at H = 5 (found by scanning the branch over 0.3-2).
 NS_RANGE = (1.8, 1.9)
-
-
-def _orbit(model, z: np.ndarray, harmonics: int):
-    """State [q; q'](tau) of the HBM solution z (nu = 1)."""
-    n, om = model.system.dofs, float(z[-1])
-    q = np.asarray(z[:-1]).reshape(-1, n)  # coefficient-block major: [q0, a1, b1, ...]
-    k = np.arange(1, harmonics + 1)
-
-    def state(t: float) -> np.ndarray:
-        c, s = np.cos(k * om * t), np.sin(k * om * t)
-        pos = q[0] + c @ q[1::2] + s @ q[2::2]
-        vel = om * ((-k * s) @ q[1::2] + (k * c) @ q[2::2])
-        return np.r_[pos, vel]
-    return state
-
-
-def _variational_multipliers(model, z: np.ndarray, harmonics: int) -> np.ndarray:
-    """Floquet multipliers of the HBM orbit by scipy: Phi' = J(tau) Phi over
-    one period, J from the core's ODE Jacobian at the orbit's state."""
-    n, om = model.system.dofs, float(z[-1])
-    state = _orbit(model, z, harmonics)
-
-    def rhs(t: float, y: np.ndarray) -> np.ndarray:
-        j = np.asarray(model.system.rhs_jacobian(t, state(t), om))
-        return (j @ y.reshape(2 * n, 2 * n)).ravel()
-    r = solve_ivp(rhs, (0.0, 2 * np.pi / om), np.eye(2 * n).ravel(), method="DOP853", rtol=1e-12, atol=1e-12)
-    mu = np.linalg.eigvals(r.y[:, -1].reshape(2 * n, 2 * n))
-    return mu[np.argsort(-np.abs(mu))]
 
 
 @pytest.fixture(scope="module")

@@ -18,23 +18,34 @@ from the previous point).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from .. import _core
-from .chord import refine_on_chord
+from .chord import chord, count_changes, refine_on_chord
+from .multipliers import nearest_minus_one, pd_test, real_beyond_minus_one
 
 __all__ = ["PeriodDoubling", "PeriodTwoBranch", "locate_period_doublings", "period_two_branch"]
 
 
 @dataclass(frozen=True)
 class PeriodDoubling:
+    """Where the HBM condition holds (``omega``, ``z``: the point
+    ``track_folds(kind="period_doubling")`` continues) and where the
+    branch's monodromy has a real multiplier at -1 (``monodromy_omega``,
+    ``monodromy_z``).  The two differ by the Galerkin truncation of the
+    Floquet problem (the odd block keeps 2H half-harmonics): ~1e-3 in
+    Omega at H = 5."""
+
     omega: float
-    multiplier: complex      # the multiplier at -1 (within the tolerance)
+    multiplier: complex      # the monodromy's multiplier nearest -1 at omega (~2e-3 off at H = 5)
     z: np.ndarray            # [x; Omega] of the T-periodic solution
     amplitude: dict[str, float]
     iterations: int
+    monodromy_omega: float = math.nan   # real multiplier at -1 within tol (NaN: not located)
+    monodromy_multiplier: float = math.nan
+    monodromy_z: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)
 
 
 @dataclass(frozen=True)
@@ -45,14 +56,6 @@ class PeriodTwoBranch:
     stable: np.ndarray
     z: np.ndarray                         # points x (n (4H+1) + 1), nu = 2
     stop_reason: str
-
-
-def _critical(point) -> float:
-    """Re(mu) + 1 of the leftmost multiplier with Re(mu) < 0 (> 0 inside the
-    unit circle on that side, < 0 beyond -1; NaN: none)."""
-    mu = np.asarray(point.floquet_multipliers)
-    cand = mu[mu.real < 0] if mu.size else mu
-    return float(cand.real.min() + 1.0) if cand.size else math.nan
 
 
 def _odd(dofs: int, harmonics2: int) -> np.ndarray:
@@ -97,29 +100,22 @@ class _PdTest:
 
 
 def locate_period_doublings(model, branch, *, tol: float = 1e-10, max_iterations: int = 60,
-                            stability_samples: int = 2048) -> list[PeriodDoubling]:
+                            stability_samples: int = 1024) -> list[PeriodDoubling]:
     """Period doublings between consecutive points of ``branch`` (from
-    ``pg.hbm.continuation`` with stability, nu = 1) whose monodromy flags
-    change: located where the odd block of the nu = 2 Jacobian is singular
-    (|g| <= tol of its bracket values); ``multiplier`` is the monodromy's
-    multiplier nearest -1 there (within ~2e-3 at H = 5: the HBM condition
-    is a truncated Hill determinant, and the monodromy's piecewise-constant
-    contact sampling is noisy at ~1e-3, too coarse to refine to 1e-6)."""
+    ``pg.hbm.continuation`` with stability, nu = 1) whose numbers of real
+    multipliers below -1 differ: located where the odd block of the nu = 2
+    Jacobian is singular (|g| <= tol of its bracket values), then where the
+    monodromy's real multiplier nearest -1 is -1 (to tol of its bracket
+    values: ``monodromy_omega``)."""
     from . import hbm
 
     settings = hbm.StabilitySettings(monodromy_samples=stability_samples)
-    pd = np.asarray(branch.instability) == "period-doubling"
-    segment = np.asarray(branch.segment) if len(branch.segment) else np.zeros(len(branch), dtype=int)
+    counts = [real_beyond_minus_one(m) for m in branch.floquet_multipliers]
     test = _PdTest(model, branch.harmonics)
     found = []
-    for i in range(len(branch) - 1):
-        if pd[i] == pd[i + 1] or segment[i] != segment[i + 1]:
-            continue
-
-        def solve(s: float, i: int = i):
-            z = (1 - s) * branch.z[i] + s * branch.z[i + 1]
-            return hbm.solve(model, float(z[-1]), branch.harmonics, guess=z, stability=False)
+    for i in count_changes(branch, counts):
         test.b = None
+        solve = chord(model, branch.harmonics, branch.z[i], branch.z[i + 1], stability=False)
         best, it = refine_on_chord(solve, lambda p: test(np.asarray(p.z)), tol, max_iterations)
         if best is None:
             continue
@@ -129,9 +125,29 @@ def locate_period_doublings(model, branch, *, tol: float = 1e-10, max_iterations
         q = hbm.solve(model, best.omega, branch.harmonics, guess=np.asarray(best.z), stability_settings=settings)
         mu = np.asarray(q.floquet_multipliers)
         crit = complex(mu[np.argmin(np.abs(mu + 1))]) if mu.size else complex("nan")
-        found.append(PeriodDoubling(omega=best.omega, multiplier=crit, z=np.asarray(best.z),
-                                    amplitude=dict(best.amplitude), iterations=it))
+        pd = PeriodDoubling(omega=best.omega, multiplier=crit, z=np.asarray(best.z),
+                            amplitude=dict(best.amplitude), iterations=it)
+        found.append(_on_monodromy(model, branch, i, q, pd, settings, tol, max_iterations))
     return found
+
+
+def _on_monodromy(model, branch, i: int, q, pd: PeriodDoubling, settings, tol: float,
+                  max_iterations: int) -> PeriodDoubling:
+    """``pd`` with the monodromy's period doubling next to it: on the chord
+    from the HBM point q to the nearest branch point (i, i + 1, then i - 1,
+    i + 2) across which the monodromy's multiplier passes -1."""
+    def test(p) -> float:
+        return pd_test(p.floquet_multipliers)
+    g0 = test(q)
+    for j in (i, i + 1, i - 1, i + 2):
+        if not 0 <= j < len(branch) or not g0 * pd_test(branch.floquet_multipliers[j]) < 0:
+            continue
+        solve = chord(model, branch.harmonics, np.asarray(q.z), branch.z[j], stability_settings=settings)
+        best, _ = refine_on_chord(solve, test, tol, max_iterations)
+        if best is not None:
+            return replace(pd, monodromy_omega=best.omega, monodromy_z=np.asarray(best.z),
+                           monodromy_multiplier=nearest_minus_one(best.floquet_multipliers))
+    return pd
 
 
 def _embed(z1: np.ndarray, dofs: int, harmonics: int) -> np.ndarray:
