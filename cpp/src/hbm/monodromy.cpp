@@ -15,6 +15,7 @@
 #include <vector>
 
 #include <Eigen/Dense>
+#include <unsupported/Eigen/MatrixFunctions>
 
 #include "pg/hbm/hbm.hpp"
 #include "pg/system/numerics.hpp"
@@ -29,14 +30,6 @@ struct Piece {
   double a = 0.0, b = 0.0;
   Eigen::VectorXd chi, damper;
 };
-
-// exp(X) Y by a Taylor-Horner series of 12 terms (|X| < 1 here: the pieces
-// are at most one sample step long).
-Eigen::MatrixXd exp_times(const Eigen::MatrixXd& x, const Eigen::MatrixXd& y) {
-  Eigen::MatrixXd term = y;
-  for (int k = 12; k >= 1; --k) term = y + (x * term) / k;
-  return term;
-}
 
 // Fundamental matrix over the response period `period` (2 pi of phase):
 // on each piece, A(phi) = [[0, I], [-M^-1 (K + sum_j k_j(phi) chi_j g_j g_j^T),
@@ -55,9 +48,7 @@ Eigen::MatrixXd propagate(const System& system, double period, const std::vector
   const double time_per_phase = period / (2.0 * M_PI);
   const double gauss = std::sqrt(3.0) / 6.0;
   Eigen::MatrixXd phi = Eigen::MatrixXd::Identity(2 * n, 2 * n);
-  Eigen::MatrixXd a1 = Eigen::MatrixXd::Zero(2 * n, 2 * n), a2 = a1;
-  a1.topRightCorner(n, n).setIdentity();
-  a2.topRightCorner(n, n).setIdentity();
+  Eigen::MatrixXd x = Eigen::MatrixXd::Zero(2 * n, 2 * n), b[2];
   for (size_t p = 0; p < pieces.size(); ++p) {
     const Piece& pc = pieces[p];
     const Piece& prev = pieces[p == 0 ? pieces.size() - 1 : p - 1];
@@ -70,19 +61,22 @@ Eigen::MatrixXd propagate(const System& system, double period, const std::vector
     }
     const double len = pc.b - pc.a, h = len * time_per_phase;
     for (int g = 0; g < 2; ++g) {
-      Eigen::MatrixXd& a = g == 0 ? a1 : a2;
       const double ph = pc.a + len * (0.5 + (g == 0 ? -gauss : gauss));
-      Eigen::MatrixXd B = B0;
+      b[g] = B0;
       for (int j = 0; j < m; ++j) {
         const double k = pc.chi[j] * stiffness(j, ph);
-        if (k != 0.0) B.noalias() += (k * minv_g.col(j)) * G.col(j).transpose();
+        if (k != 0.0) b[g].noalias() += (k * minv_g.col(j)) * G.col(j).transpose();
       }
-      a.bottomLeftCorner(n, n) = B;
-      a.bottomRightCorner(n, n) = D;
     }
-    // Fourth-order Magnus: h/2 (A1 + A2) + sqrt(3) h^2 / 12 [A2, A1].
-    const Eigen::MatrixXd x = 0.5 * h * (a1 + a2) + (std::sqrt(3.0) / 12.0) * h * h * (a2 * a1 - a1 * a2);
-    phi = exp_times(x, phi);
+    // Fourth-order Magnus: X = h/2 (A1 + A2) + sqrt(3) h^2 / 12 [A2, A1]
+    // with A_g = [[0, I], [B_g, D]], so [A2, A1] = [[B1 - B2, 0],
+    // [D (B1 - B2), B2 - B1]].
+    const Eigen::MatrixXd db = (std::sqrt(3.0) / 12.0) * h * h * (b[0] - b[1]);
+    x.topLeftCorner(n, n) = db;
+    x.topRightCorner(n, n) = h * Eigen::MatrixXd::Identity(n, n);
+    x.bottomLeftCorner(n, n) = 0.5 * h * (b[0] + b[1]) + D * db;
+    x.bottomRightCorner(n, n) = h * D - db;
+    phi = x.exp() * phi;  // Pade with scaling and squaring (Higham 2005)
   }
   return phi;
 }
