@@ -281,9 +281,10 @@ def _side_kind(model, pt: _Point, probe: _Probe) -> tuple[str, str]:
 def _stable_sides(mu_a: np.ndarray, mu_b: np.ndarray) -> tuple[bool, bool]:
     """Stability of the two sides of a saddle-node from their multipliers.
     One real multiplier passes +1 at the fold: 1 - eps on one side, 1 + eps
-    on the other, with eps ~ sqrt(offset) often below the monodromy's noise
-    (~1e-3), so "|mu| < 1" on each side alone can call both sides unstable.
-    The noise is alike on two neighbouring orbits, so the order of the two
+    on the other, with eps ~ sqrt(offset) small (it was below the noise of
+    the former per-sample monodromy, ~1e-3; monodromy.cpp is now exact to
+    ~1e-10), so "|mu| < 1" on each side alone is a fragile test.  Errors
+    are alike on two neighbouring orbits, so the order of the two
     critical multipliers is reliable: the smaller one is the side where it
     is inside.  The other multipliers are far from +1 and judged as they
     are."""

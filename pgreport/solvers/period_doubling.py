@@ -2,9 +2,11 @@
 branch born there (issue 10, item 2).
 
 A period doubling is where a real Floquet multiplier of the T-periodic
-solution crosses -1.  Between two branch points whose monodromy says so,
-the point is refined by regula falsi (Illinois) on mu + 1 along the chord,
-each trial corrected at its Omega with stability, until |mu + 1| <= tol.
+solution crosses -1.  Between two branch points whose numbers of real
+multipliers below -1 differ, the point is refined along the chord (each
+trial corrected at its Omega) twice: where the odd block of the nu = 2
+Jacobian is singular (the HBM condition, continued by the PD curves) and
+where the monodromy's multiplier is -1 (chord.py).
 
 The period-2 solution is then sought with the response period 2 T (HBM
 subharmonic nu = 2, 2H harmonics): the T-periodic solution embedded in the
