@@ -35,10 +35,13 @@ struct Piece {
 // on each piece, A(phi) = [[0, I], [-M^-1 (K + sum_j k_j(phi) chi_j g_j g_j^T),
 // -M^-1 (C + sum_j c_j g_j g_j^T)]] with k_j from `stiffness(j, phi)`;
 // where a switched damper changes between pieces, the saltation matrix
-// S = I - [0, 0; M^-1 g_j Delta c g_j^T, 0] (integrator/ode.hpp).
+// S = I - [0, 0; M^-1 g_j Delta c g_j^T, 0] (integrator/ode.hpp).  With
+// `constant_stiffness`, a run of equal pieces (same length and contact
+// state: most of a period) has one step matrix E, applied as E^run by
+// squaring.
 template <class Stiffness>
 Eigen::MatrixXd propagate(const System& system, double period, const std::vector<Piece>& pieces,
-                          const Stiffness& stiffness) {
+                          const Stiffness& stiffness, bool constant_stiffness) {
   const int n = system.dofs(), m = system.num_elements();
   const Eigen::MatrixXd minv = system.mass_factor().solve(Eigen::MatrixXd::Identity(n, n));
   const Eigen::MatrixXd& G = system.directions();
@@ -47,9 +50,13 @@ Eigen::MatrixXd propagate(const System& system, double period, const std::vector
   const Eigen::MatrixXd B0 = -minv * system.stiffness();
   const double time_per_phase = period / (2.0 * M_PI);
   const double gauss = std::sqrt(3.0) / 6.0;
+  const auto same = [&](const Piece& u, const Piece& v) {
+    return constant_stiffness && std::abs((u.b - u.a) - (v.b - v.a)) <= 1e-12 * (u.b - u.a) && u.chi == v.chi &&
+           u.damper == v.damper;
+  };
   Eigen::MatrixXd phi = Eigen::MatrixXd::Identity(2 * n, 2 * n);
   Eigen::MatrixXd x = Eigen::MatrixXd::Zero(2 * n, 2 * n), b[2];
-  for (size_t p = 0; p < pieces.size(); ++p) {
+  for (size_t p = 0; p < pieces.size();) {
     const Piece& pc = pieces[p];
     const Piece& prev = pieces[p == 0 ? pieces.size() - 1 : p - 1];
     Eigen::MatrixXd D = D0;
@@ -76,9 +83,25 @@ Eigen::MatrixXd propagate(const System& system, double period, const std::vector
     x.topRightCorner(n, n) = h * Eigen::MatrixXd::Identity(n, n);
     x.bottomLeftCorner(n, n) = 0.5 * h * (b[0] + b[1]) + D * db;
     x.bottomRightCorner(n, n) = h * D - db;
-    phi = x.exp() * phi;  // Pade with scaling and squaring (Higham 2005)
+    Eigen::MatrixXd step = x.exp();  // Pade with scaling and squaring (Higham 2005)
+    size_t run = 1;
+    while (p + run < pieces.size() && same(pc, pieces[p + run])) ++run;
+    for (size_t r = run; r > 0; r >>= 1) {
+      if (r & 1) phi = step * phi;
+      if (r > 1) step = step * step;
+    }
+    p += run;
   }
   return phi;
+}
+
+// Whether no element's stiffness varies with the phase (no ripple).
+bool constant_stiffness(const System& system) {
+  for (int j = 0; j < system.num_elements(); ++j) {
+    const FourierSeries& k = system.element(j).stiffness;
+    if ((k.cos_coeffs.array() != 0.0).any() || (k.sin_coeffs.array() != 0.0).any()) return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -91,7 +114,7 @@ Eigen::MatrixXd HarmonicBalance::monodromy(const Eigen::Ref<const Eigen::VectorX
   const Eigen::Map<const Eigen::MatrixXd> Q(z.data(), n, nc_);
   const Eigen::MatrixXd modal = system_.directions().transpose() * Q;  // m x nc
   Eigen::VectorXd basis(nc_);
-  // Deflection of element j at response phase ph (Eq. of MODEL.md section 2).
+  // Deflection of element j at response phase ph (MODEL.md section 2).
   auto deflection = [&](int j, double ph) {
     basis[0] = 1.0;
     for (int k = 1; k <= H; ++k) {
@@ -102,45 +125,46 @@ Eigen::MatrixXd HarmonicBalance::monodromy(const Eigen::Ref<const Eigen::VectorX
   };
   // Cuts: the sample phases and the crossings of +-b_j between them.
   const double step = 2.0 * M_PI / samples;
-  Eigen::MatrixXd d(m, samples + 1);
-  for (int s = 0; s <= samples; ++s) {
-    for (int j = 0; j < m; ++j) d(j, s) = deflection(j, s * step);
-  }
+  const PhaseGrid& grid = phase_grid(samples);
+  const Eigen::MatrixXd d = modal * grid.synthesis - eps * grid.excitation;  // m x samples
+  std::vector<Piece> pieces;
+  pieces.reserve(static_cast<size_t>(samples + 4 * m));
   std::vector<double> cuts;
-  cuts.reserve(static_cast<size_t>(samples + 4 * m + 1));
   for (int s = 0; s < samples; ++s) {
-    cuts.push_back(s * step);
+    cuts.assign(1, s * step);
     for (int j = 0; j < m; ++j) {
-      const double b = system_.element(j).half_gap;
+      const double b = system_.element(j).half_gap, d0 = d(j, s), d1 = d(j, (s + 1) % samples);
       for (const double level : {b, -b}) {
-        const double f0 = d(j, s) - level, f1 = d(j, s + 1) - level;
+        const double f0 = d0 - level, f1 = d1 - level;
         if (f0 * f1 >= 0.0) continue;
         cuts.push_back(illinois_root([&](double ph) { return deflection(j, ph) - level; }, s * step, f0,
                                      (s + 1) * step, f1, 1e-15 * step));
       }
     }
-  }
-  std::sort(cuts.begin(), cuts.end());
-  cuts.push_back(2.0 * M_PI);
-  std::vector<Piece> pieces;
-  pieces.reserve(cuts.size());
-  for (size_t k = 0; k + 1 < cuts.size(); ++k) {
-    if (!(cuts[k + 1] > cuts[k])) continue;
-    Piece pc;
-    pc.a = cuts[k];
-    pc.b = cuts[k + 1];
-    pc.chi.resize(m);
-    pc.damper.resize(m);
-    for (int j = 0; j < m; ++j) {
-      const Element& e = system_.element(j);
-      const double dm = deflection(j, 0.5 * (pc.a + pc.b));
-      pc.chi[j] = dead_zone_slope(dm, e.half_gap);
-      pc.damper[j] = damper_acts(e, dm) ? system_.switched_damping()[j] : 0.0;
+    const bool cut = cuts.size() > 1;
+    std::sort(cuts.begin(), cuts.end());
+    cuts.push_back((s + 1) * step);
+    for (size_t k = 0; k + 1 < cuts.size(); ++k) {
+      if (!(cuts[k + 1] > cuts[k])) continue;
+      Piece pc;
+      pc.a = cuts[k];
+      pc.b = cuts[k + 1];
+      pc.chi.resize(m);
+      pc.damper.resize(m);
+      for (int j = 0; j < m; ++j) {
+        const Element& e = system_.element(j);
+        // Without a crossing inside, the state is that of the interval's
+        // ends (their mean lies on the same side of +-b).
+        const double dm = cut ? deflection(j, 0.5 * (pc.a + pc.b)) : 0.5 * (d(j, s) + d(j, (s + 1) % samples));
+        pc.chi[j] = dead_zone_slope(dm, e.half_gap);
+        pc.damper[j] = damper_acts(e, dm) ? system_.switched_damping()[j] : 0.0;
+      }
+      pieces.push_back(std::move(pc));
     }
-    pieces.push_back(std::move(pc));
   }
   return propagate(system_, 2.0 * M_PI * nu / omega, pieces,
-                   [&](int j, double ph) { return system_.element(j).stiffness.value(nu * ph); });
+                   [&](int j, double ph) { return system_.element(j).stiffness.value(nu * ph); },
+                   constant_stiffness(system_));
 }
 
 Eigen::MatrixXd contact_monodromy(const System& system, double omega, int samples) {
@@ -156,7 +180,7 @@ Eigen::MatrixXd contact_monodromy(const System& system, double omega, int sample
     pc.damper = system.switched_damping();
   }
   return propagate(system, 2.0 * M_PI / omega, pieces,
-                   [&](int j, double ph) { return system.element(j).stiffness.value(ph); });
+                   [&](int j, double ph) { return system.element(j).stiffness.value(ph); }, constant_stiffness(system));
 }
 
 }  // namespace pg
