@@ -197,6 +197,8 @@ KIND_CASES = [
     ("gear baseline", pg.GearPairModel, dict(zeta=0.05, Fm=0.1, Fa=0.08), (0.38, 0.70), 0.01),
     ("gear light damping", pg.GearPairModel, dict(zeta=0.03, Fm=0.2, Fa=0.1), (0.45, 0.95), 0.01),
     ("gear heavy load", pg.GearPairModel, dict(zeta=0.06, Fm=0.15, Fa=0.12), (0.40, 0.85), 0.01),
+    ("gear heavy damping", pg.GearPairModel, dict(zeta=0.1, Fm=0.3, Fa=0.2), (0.45, 0.85), 0.01),
+    ("gear small error", pg.GearPairModel, dict(zeta=0.05, Fm=0.2, Fa=0.03), (0.80, 1.05), 0.01),
 ]
 
 
