@@ -278,3 +278,40 @@ def test_no_reading_explains_lists_the_features_every_reading_misses():
     assert not any(line.startswith("Fig. 5(d)") for line in lines)
     assert any(line.startswith("Fig. 4") for line in lines)  # printed labels leave Fig. 4's ranges
     assert not any(line.startswith("Fig. 5(a)") for line in lines)
+
+
+# X_s as the sun's rotation ---------------------------------------------------
+
+def test_sun_rotation_is_x_s_minus_twice_x_c_of_the_state():
+    m = _model()
+    row = m.state_outputs()["u_s"]
+    rng = np.random.default_rng(12)
+    q = rng.normal(size=row.size)
+    # Hand computation from the physical state (MODEL.md section 1): any
+    # rigid motion (x_s, x_c) = (2, 1) theta added to it changes nothing.
+    x = m.physical_coordinates(q, rigid=rng.normal())
+    names = m.physical_names
+    assert row @ q == pytest.approx(x[names.index("x_s")] - 2 * x[names.index("x_c")], rel=1e-12)
+    assert m.rigid_mode[names.index("x_s")] == pytest.approx(2 * m.rigid_mode[names.index("x_c")])
+
+
+def test_stored_sun_rotation_agrees_with_the_mesh_deflections_of_a_solution():
+    from pgreport.solvers import hbm
+
+    # One sun-planet error 1.5x the others: the transverse terms are not zero.
+    m = _model(per_mesh={"sp1": {"e_a": 30e-6}})
+    branch = hbm.continuation(m, (1.30, 1.34), harmonics=3, stability=False)
+    u = hbm.state_amplitude(branch, m.state_outputs()["u_s"])
+    # Independently, from the core's output coefficients (MODEL.md section 2):
+    # x_s - 2 x_c = X_sd1 + X_rd1 + xi sin(phi_1 - alpha) - eta cos(phi_1 - alpha)
+    # + e_sp1 + e_rp1, phi_1 = 0, the errors' first harmonic in b_c units.
+    c = branch.coefficients
+    alpha = math.radians(20.0)
+    errors = [m.system.elements[k].excitation for k in (0, 3)]            # sp1, rp1
+    a1 = c["X_sd1"][:, 1] + c["X_rd1"][:, 1] - math.sin(alpha) * c["xi_s"][:, 1] - math.cos(alpha) * c["eta_s"][:, 1]
+    b1 = c["X_sd1"][:, 2] + c["X_rd1"][:, 2] - math.sin(alpha) * c["xi_s"][:, 2] - math.cos(alpha) * c["eta_s"][:, 2]
+    a1 += sum(e.cos_coeffs[0] for e in errors)
+    b1 += sum(e.sin_coeffs[0] for e in errors)
+    assert np.abs(c["xi_s"][:, 1:3]).max() > 1e-3                          # the check sees the transverse term
+    np.testing.assert_allclose(u, np.hypot(a1, b1), rtol=1e-9, atol=1e-12)
+    assert u.min() > 0.1

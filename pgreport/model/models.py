@@ -108,6 +108,12 @@ class Model:
         (the parametric-instability chart varies it)."""
         raise NotImplementedError(f"{type(self).__name__} has no stiffness ratio")
 
+    def state_outputs(self) -> dict[str, np.ndarray]:
+        """Outputs beyond the paper's Eq. 12 coordinates, each a row over the
+        elastic coordinates q (b_c units, no excitation term): y = row @ q.
+        Empty for a generic model."""
+        return {}
+
 
 class PlanetaryModel(Model):
     """The Sun & Hu (2003) planetary set (MODEL.md sections 1-6).
@@ -157,6 +163,16 @@ class PlanetaryModel(Model):
     def physical_coordinates(self, q: np.ndarray, rigid: float = 0.0) -> np.ndarray:
         """Physical displacements x (b_c units) of elastic coordinates q."""
         return self.physical_basis @ np.asarray(q) + rigid * self.rigid_mode
+
+    def state_outputs(self) -> dict[str, np.ndarray]:
+        """``u_s`` = x_s - 2 x_c (b_c units): the sun's rotational displacement
+        along its line of action relative to the rigid motion the carrier
+        imposes (ring fixed, the rigid motion has x_s = 2 x_c, MODEL.md
+        section 1), so that it is zero for the rigid motion whatever the mass
+        weights.  One reading of what the paper's "X_s" (Fig. 5(d)) plots."""
+        names = self.physical_names
+        phi = self.physical_basis
+        return {"u_s": phi[names.index("x_s")] - 2.0 * phi[names.index("x_c")]}
 
     def frequency_hz(self, omega: float | np.ndarray) -> float | np.ndarray:
         """Mesh frequency in Hz of a non-dimensional Omega."""

@@ -33,12 +33,13 @@ from .tables import dual_valued_regions
 __all__ = ["X_S_READINGS", "Reading", "collect_readings", "load_features", "main_effects",
            "score_reading", "score_table"]
 
-#: What the paper's "X_s" (Fig. 5(d)) plots: the transverse xi_s, or the
-#: radial displacement sqrt(xi^2 + eta^2).  From stored fundamental
-#: amplitudes the radial one is sqrt(A_xi^2 + A_eta^2): exact for a circular
-#: orbit, within a factor sqrt(2) of max_t |(xi, eta)| otherwise.  (A
-#: rotational coordinate of the sun is not a stored output: not audited.)
-X_S_READINGS = ("xi_s", "radial")
+#: What the paper's "X_s" (Fig. 5(d)) plots: the transverse xi_s; the
+#: radial displacement sqrt(xi^2 + eta^2), from stored fundamental
+#: amplitudes sqrt(A_xi^2 + A_eta^2) (exact for a circular orbit, within a
+#: factor sqrt(2) of max_t |(xi, eta)| otherwise); or the sun's rotation
+#: u_s = x_s - 2 x_c relative to the carrier's rigid motion
+#: (PlanetaryModel.state_outputs, stored as hbm/state_amplitude/u_s).
+X_S_READINGS = ("xi_s", "radial", "rotation")
 RANK = {name: k for k, name in enumerate(REGIMES)}
 
 
@@ -142,8 +143,11 @@ def _curve(case: CaseRecord, output: str, x_s: str) -> tuple[np.ndarray, np.ndar
     if output == "x_s":
         if x_s == "xi_s":
             y = np.asarray(amp["xi_s"], dtype=float)
-        else:
+        elif x_s == "radial":
             y = np.hypot(np.asarray(amp["xi_s"], dtype=float), np.asarray(amp["eta_s"], dtype=float))
+        else:  # "rotation"; NaN in results stored before u_s was (no response: capped distance)
+            y = np.asarray(hbm.get("state_amplitude", {}).get("u_s", np.full(len(hbm["omega"]), np.nan)),
+                           dtype=float)
     else:
         y = np.asarray(amp[output], dtype=float)
     return np.asarray(hbm["omega"], dtype=float), y

@@ -127,6 +127,14 @@ DIAGNOSTICS = ("intervals_refined", "folds_added", "folds_moved", "min_step", "r
                "points", "certified")
 
 
+def _state_amplitudes(model: Model, branch: Any) -> dict[str, np.ndarray]:
+    """Fundamental amplitudes of the model's outputs beyond Eq. 12 (the
+    sun's rotation u_s of the planetary model), over the branch."""
+    from ..solvers import hbm
+
+    return {name: hbm.state_amplitude(branch, row) for name, row in model.state_outputs().items()}
+
+
 def _hbm_branch(model: Model, settings: SolverSettings, progress: Progress | None) -> Any:
     from ..solvers import hbm
 
@@ -297,6 +305,8 @@ def compute_case(task: CaseTask, progress: Progress | None = None) -> tuple[dict
         def _hbm() -> dict[str, Any]:
             branch = _hbm_branch(model, settings, progress)
             out = _branch_data(branch)
+            if settings.hbm.method != "shooting":  # a shooting branch's z is a state, not harmonics
+                out["state_amplitude"] = _state_amplitudes(model, branch)
             if shoot:  # validation/shooting needs the live branch (its z rows)
                 t0 = time.perf_counter()
                 try:

@@ -42,6 +42,7 @@ __all__ = [
     "parametric_instability",
     "period_two_branch",
     "solve",
+    "state_amplitude",
     "track_folds",
 ]
 
@@ -410,6 +411,22 @@ def _run(model, o, copt, stability, output: str | None, progress, cover_range: b
         harmonics=o.harmonics, samples=runs[0].samples, output=output,
         z=np.array([p.z for p in points]).reshape(len(points), -1), segment=segment,
         stop_reasons=reasons, diagnostics=_diagnostics(runs, folds, copt.certify))
+
+
+def state_amplitude(branch: Branch, row: np.ndarray) -> np.ndarray:
+    """Per point, the fundamental amplitude of y = row @ q, q the elastic
+    coordinates of the branch's raw solutions (z = [Q column-major, n x
+    (2H+1), as [q0, a1, b1, ..., aH, bH]; lambda]); the amplitude as the
+    core computes it for its outputs (harmonic 1)."""
+    row = np.asarray(row, dtype=float)
+    n, nc = row.size, 2 * branch.harmonics + 1
+    z = np.asarray(branch.z, dtype=float)
+    if len(z) == 0:
+        return np.zeros(0)
+    _check(z.ndim == 2 and z.shape[1] == n * nc + 1, "row", f"has {n} entries; the branch's z rows "
+           f"({z.shape[1] if z.ndim == 2 else '?'} values) hold {nc} harmonic coefficients of another size")
+    coeffs = z[:, : n * nc].reshape(len(z), nc, n) @ row   # points x (2H+1)
+    return np.hypot(coeffs[:, 1], coeffs[:, 2])
 
 
 def _diagnostics(runs, folds: list[Fold], certify: bool) -> dict[str, float]:
