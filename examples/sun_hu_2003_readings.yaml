@@ -41,6 +41,23 @@ studies:
       - {label: "module=0.25 mm error_reading=peak_to_peak damping_rule=modal I_s=ring mesh_damping=contact", model: {module: '0.25 mm', error_reading: 'peak_to_peak', damping_rule: 'modal', I_s: 1.46602e-06, mesh_damping: 'contact'}}
       - {label: "defaults", model: {}}
       - {label: "damping_rule=meshes_only", model: {damping_rule: 'meshes_only'}}
+  - name: screening_fig5_low
+    title: "screening: Fig. 5 below Ω = 0.25 per reading"
+    solver: {hbm: {omega_range: [0.02, 0.25], max_points: 5000}}
+    variants:
+      - {label: "module=0.25 mm backlash_reading=full damping_rule=modal I_s=ring load_at=output", model: {module: '0.25 mm', backlash_reading: 'full', damping_rule: 'modal', I_s: 1.46602e-06, load_at: 'output'}}
+      - {label: "backlash_reading=full error_reading=peak_to_peak I_s=ring load_at=output stiffness_labels=swapped", model: {backlash_reading: 'full', error_reading: 'peak_to_peak', I_s: 0.000146602, load_at: 'output', stiffness_labels: 'swapped'}}
+      - {label: "module=0.25 mm error_reading=peak_to_peak damping_rule=modal load_at=output stiffness_labels=swapped phi_k=sine", model: {module: '0.25 mm', error_reading: 'peak_to_peak', damping_rule: 'modal', load_at: 'output', stiffness_labels: 'swapped', phi_k: -1.5707963267948966}}
+      - {label: "backlash_reading=full damping_rule=modal I_s=ring stiffness_labels=swapped phi_k=sine mesh_damping=contact", model: {backlash_reading: 'full', damping_rule: 'modal', I_s: 0.000146602, stiffness_labels: 'swapped', phi_k: -1.5707963267948966, mesh_damping: 'contact'}}
+      - {label: "error_reading=peak_to_peak I_s=ring load_at=output phi_k=sine mesh_damping=contact", model: {error_reading: 'peak_to_peak', I_s: 0.000146602, load_at: 'output', phi_k: -1.5707963267948966, mesh_damping: 'contact'}}
+      - {label: "damping_rule=modal load_at=output stiffness_labels=swapped mesh_damping=contact", model: {damping_rule: 'modal', load_at: 'output', stiffness_labels: 'swapped', mesh_damping: 'contact'}}
+      - {label: "module=0.25 mm I_s=ring stiffness_labels=swapped phi_k=sine", model: {module: '0.25 mm', I_s: 1.46602e-06, stiffness_labels: 'swapped', phi_k: -1.5707963267948966}}
+      - {label: "module=0.25 mm backlash_reading=full load_at=output phi_k=sine mesh_damping=contact", model: {module: '0.25 mm', backlash_reading: 'full', load_at: 'output', phi_k: -1.5707963267948966, mesh_damping: 'contact'}}
+      - {label: "module=0.25 mm backlash_reading=full error_reading=peak_to_peak stiffness_labels=swapped mesh_damping=contact", model: {module: '0.25 mm', backlash_reading: 'full', error_reading: 'peak_to_peak', stiffness_labels: 'swapped', mesh_damping: 'contact'}}
+      - {label: "backlash_reading=full error_reading=peak_to_peak damping_rule=modal phi_k=sine", model: {backlash_reading: 'full', error_reading: 'peak_to_peak', damping_rule: 'modal', phi_k: -1.5707963267948966}}
+      - {label: "module=0.25 mm error_reading=peak_to_peak damping_rule=modal I_s=ring mesh_damping=contact", model: {module: '0.25 mm', error_reading: 'peak_to_peak', damping_rule: 'modal', I_s: 1.46602e-06, mesh_damping: 'contact'}}
+      - {label: "defaults", model: {}}
+      - {label: "damping_rule=meshes_only", model: {damping_rule: 'meshes_only'}}
   - name: screening_fig7
     title: "screening: Fig. 7, k̂ of k_rp1 per reading"
     parameter: khat.rp1
@@ -79,46 +96,6 @@ studies:
       - {label: "module=0.25 mm error_reading=peak_to_peak damping_rule=modal I_s=ring mesh_damping=contact", model: {module: '0.25 mm', error_reading: 'peak_to_peak', damping_rule: 'modal', I_s: 1.46602e-06, mesh_damping: 'contact'}}
       - {label: "defaults", model: {}}
       - {label: "damping_rule=meshes_only", model: {damping_rule: 'meshes_only'}}
-  - name: factorial_fig5
-    title: "factorial: Fig. 5 (Table 2's e) per reading"
-    solver: {hbm: {omega_range: [0.25, 2.0]}}
-    variants:
-      - {label: "damping_rule=modal phi_k=sine", model: {damping_rule: 'modal', phi_k: -1.5707963267948966}}
-      - {label: "damping_rule=modal load_at=output phi_k=sine", model: {damping_rule: 'modal', load_at: 'output', phi_k: -1.5707963267948966}}
-      - {label: "backlash_reading=full damping_rule=modal phi_k=sine", model: {backlash_reading: 'full', damping_rule: 'modal', phi_k: -1.5707963267948966}}
-      - {label: "backlash_reading=full damping_rule=modal load_at=output phi_k=sine", model: {backlash_reading: 'full', damping_rule: 'modal', load_at: 'output', phi_k: -1.5707963267948966}}
-      - {label: "module=0.25 mm damping_rule=modal phi_k=sine", model: {module: '0.25 mm', damping_rule: 'modal', phi_k: -1.5707963267948966}}
-      - {label: "module=0.25 mm damping_rule=modal load_at=output phi_k=sine", model: {module: '0.25 mm', damping_rule: 'modal', load_at: 'output', phi_k: -1.5707963267948966}}
-      - {label: "module=0.25 mm backlash_reading=full damping_rule=modal phi_k=sine", model: {module: '0.25 mm', backlash_reading: 'full', damping_rule: 'modal', phi_k: -1.5707963267948966}}
-      - {label: "module=0.25 mm backlash_reading=full damping_rule=modal load_at=output phi_k=sine", model: {module: '0.25 mm', backlash_reading: 'full', damping_rule: 'modal', load_at: 'output', phi_k: -1.5707963267948966}}
-  - name: factorial_fig7
-    title: "factorial: Fig. 7, k̂ of k_rp1 per reading"
-    parameter: khat.rp1
-    values: [0.0, 0.2, 0.4]
-    outputs: [X_rd1]
-    variants:
-      - {label: "damping_rule=modal phi_k=sine", model: {damping_rule: 'modal', phi_k: -1.5707963267948966}}
-      - {label: "damping_rule=modal load_at=output phi_k=sine", model: {damping_rule: 'modal', load_at: 'output', phi_k: -1.5707963267948966}}
-      - {label: "backlash_reading=full damping_rule=modal phi_k=sine", model: {backlash_reading: 'full', damping_rule: 'modal', phi_k: -1.5707963267948966}}
-      - {label: "backlash_reading=full damping_rule=modal load_at=output phi_k=sine", model: {backlash_reading: 'full', damping_rule: 'modal', load_at: 'output', phi_k: -1.5707963267948966}}
-      - {label: "module=0.25 mm damping_rule=modal phi_k=sine", model: {module: '0.25 mm', damping_rule: 'modal', phi_k: -1.5707963267948966}}
-      - {label: "module=0.25 mm damping_rule=modal load_at=output phi_k=sine", model: {module: '0.25 mm', damping_rule: 'modal', load_at: 'output', phi_k: -1.5707963267948966}}
-      - {label: "module=0.25 mm backlash_reading=full damping_rule=modal phi_k=sine", model: {module: '0.25 mm', backlash_reading: 'full', damping_rule: 'modal', phi_k: -1.5707963267948966}}
-      - {label: "module=0.25 mm backlash_reading=full damping_rule=modal load_at=output phi_k=sine", model: {module: '0.25 mm', backlash_reading: 'full', damping_rule: 'modal', load_at: 'output', phi_k: -1.5707963267948966}}
-  - name: factorial_fig8
-    title: "factorial: Fig. 8, e = 0.2 and 4 per reading (e = 2 is Fig. 5's case)"
-    parameter: e
-    values: [0.2, 4.0]
-    outputs: [X_sd1]
-    variants:
-      - {label: "damping_rule=modal phi_k=sine", model: {damping_rule: 'modal', phi_k: -1.5707963267948966}}
-      - {label: "damping_rule=modal load_at=output phi_k=sine", model: {damping_rule: 'modal', load_at: 'output', phi_k: -1.5707963267948966}}
-      - {label: "backlash_reading=full damping_rule=modal phi_k=sine", model: {backlash_reading: 'full', damping_rule: 'modal', phi_k: -1.5707963267948966}}
-      - {label: "backlash_reading=full damping_rule=modal load_at=output phi_k=sine", model: {backlash_reading: 'full', damping_rule: 'modal', load_at: 'output', phi_k: -1.5707963267948966}}
-      - {label: "module=0.25 mm damping_rule=modal phi_k=sine", model: {module: '0.25 mm', damping_rule: 'modal', phi_k: -1.5707963267948966}}
-      - {label: "module=0.25 mm damping_rule=modal load_at=output phi_k=sine", model: {module: '0.25 mm', damping_rule: 'modal', load_at: 'output', phi_k: -1.5707963267948966}}
-      - {label: "module=0.25 mm backlash_reading=full damping_rule=modal phi_k=sine", model: {module: '0.25 mm', backlash_reading: 'full', damping_rule: 'modal', phi_k: -1.5707963267948966}}
-      - {label: "module=0.25 mm backlash_reading=full damping_rule=modal load_at=output phi_k=sine", model: {module: '0.25 mm', backlash_reading: 'full', damping_rule: 'modal', load_at: 'output', phi_k: -1.5707963267948966}}
 report:
   title: "Sun & Hu (2003): which reading of the paper reproduces it"
   output: report/readings

@@ -315,3 +315,43 @@ def test_stored_sun_rotation_agrees_with_the_mesh_deflections_of_a_solution():
     assert np.abs(c["xi_s"][:, 1:3]).max() > 1e-3                          # the check sees the transverse term
     np.testing.assert_allclose(u, np.hypot(a1, b1), rtol=1e-9, atol=1e-12)
     assert u.min() > 0.1
+
+
+# Screening effects and the factorial's choices --------------------------------
+
+OTHER = {"module_mm": 0.25, "backlash_reading": "full", "error_reading": "peak_to_peak", "damping_rule": "modal",
+         "I_s": "ring", "load_at": "output", "stiffness_labels": "swapped", "stiffness_phase": "sine",
+         "mesh_damping": "contact"}
+
+
+def _screening_rows(coefficients: dict[str, float], meshes_only: float) -> list[dict]:
+    """A 12-run Plackett-Burman screening (plus meshes_only once) with an
+    additive score: the main effects must come back exactly."""
+    base = rd.Reading("d", sun_hu_2003()).choices()
+    generator = "++-+++---+-"
+    signs = [generator[-k:] + generator[:-k] for k in range(11)] + ["-" * 11]
+    rows = []
+    for i, s in enumerate(signs):
+        levels = {c: OTHER[c] if s[j] == "+" else base[c] for j, c in enumerate(base)}
+        score = 1.0 + sum(coefficients[c] for j, c in enumerate(base) if s[j] == "+")
+        rows += [{"reading": f"r{i}", "stage": "screening", "x_s": x, **levels, "score": score + 0.1 * k}
+                 for k, x in enumerate(rd.X_S_READINGS)]
+    rows += [{"reading": "m", "stage": "screening", "x_s": x, **base, "damping_rule": "meshes_only",
+              "score": 1.0 + meshes_only + 0.1 * k} for k, x in enumerate(rd.X_S_READINGS)]
+    return rows
+
+
+def test_main_effects_recover_an_additive_score_and_the_rule_picks_the_largest():
+    from pgreport.report.readings_effects import factorial_choice, main_effects
+
+    coefficients = dict(zip(OTHER, (0.5, -0.4, 0.05, -0.3, 0.0, 0.25, -0.1, 0.15, 0.02)))
+    effects = {(e["choice"], e["level"]): e for e in main_effects(_screening_rows(coefficients, meshes_only=-0.6))}
+    for column, c in coefficients.items():
+        assert effects[(column, OTHER[column])]["effect"] == pytest.approx(c, abs=1e-12)
+        assert effects[(column, OTHER[column])]["runs"] == 6
+    assert effects[("damping_rule", "meshes_only")]["effect"] == pytest.approx(-0.6)   # one at a time
+    assert effects[("x_s", "rotation")]["effect"] == pytest.approx(0.2)                 # paired
+    choice = factorial_choice(list(effects.values()), {"threshold": 0.2, "max_factors": 3})
+    assert choice["factors"] == ["module_mm", "backlash_reading", "damping_rule"]       # 0.25 is the 4th
+    assert choice["fixed"]["load_at"] == "input" and choice["fixed"]["stiffness_labels"] == "swapped"
+    assert choice["fixed"]["stiffness_phase"] == "cosine" and "damping_rule" not in choice["fixed"]

@@ -3,8 +3,9 @@
 Stage 1, screening: a 12-run Plackett-Burman design over the nine two-level
 readings (the all-low run is the MODEL.md defaults), plus the third damping
 rule ("meshes_only") one at a time.  Stage 2, factorial: a full 2^k design
-over the readings stage 1 found to matter (FACTORIAL below, chosen from the
-screening's main effects in the report), the others at their best level.
+over the readings stage 1 found to matter (paper_features.toml [factorial], the rule of
+pgreport/report/readings_effects.py on the stored screening), the others at
+their better screening level.
 
 Each reading is one variant; it is computed as Fig. 5 (Table 2's e), Fig. 7
 (k-hat of k_rp1 = 0, 0.2, 0.4) and Fig. 8 (e = 0.2 and 4; e = 2 is the Fig. 5
@@ -14,6 +15,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import sys
 from pathlib import Path
 
 #: Two-level readings: (low = MODEL.md default, high = the other reading).
@@ -32,15 +34,34 @@ FACTORS: dict[str, tuple[object, object]] = {
 }
 #: Plackett-Burman N = 12 generator row; rows are its cyclic shifts + all low.
 PB12 = "++-+++---+-"
-#: Stage 2: the readings that matter (from the screening's main effects,
-#: first audit run: error_reading +0.67 (worse), backlash_reading -0.36,
-#: stiffness_labels +0.33 (worse), load_at -0.24, module +0.14 on average but
-#: in the best screening run; the two clearly worse alternatives stay at
-#: their default) ...
-FACTORIAL: list[str] = ["module", "backlash_reading", "load_at"]
-#: ... and the level of every other reading there (its better screening level).
-FIXED = {"error_reading": "amplitude", "stiffness_labels": "as_printed", "damping_rule": "modal", "I_s": "disc",
-         "phi_k": -math.pi / 2}
+#: Stage 2, from paper_features.toml [factorial] (the rule and the choices
+#: it gave on the stored screening, readings_effects.py): its choices are
+#: score-table columns and levels; these map them onto FACTORS.
+_COLUMNS = {"module_mm": "module", "stiffness_phase": "phi_k"}
+_LEVELS = {"module": {0.25: "0.25 mm", 2.5: "2.5 mm"}, "phi_k": {"sine": -math.pi / 2, "cosine": 0.0}}
+
+
+def _factor(column: str) -> str:
+    return _COLUMNS.get(column, column)
+
+
+def _level(column: str, value: object) -> object:
+    name = _factor(column)
+    return _LEVELS.get(name, {}).get(value, value)  # type: ignore[call-overload]
+
+
+def _stage_two() -> tuple[list[str], dict[str, object]]:
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+    from pgreport.report.readings import load_features
+
+    f = load_features()["factorial"]
+    factors = [_factor(c) for c in f["factors"]]
+    fixed = {_factor(c): _level(c, v) for c, v in f["fixed"].items() if _factor(c) in FACTORS}
+    unknown = [c for c in list(f["factors"]) + list(f["fixed"]) if _factor(c) not in FACTORS]
+    if unknown:
+        raise SystemExit(f"paper_features.toml [factorial]: unknown choices {unknown}; valid: {list(FACTORS)}")
+    return factors, fixed
+
 
 M_S, Z_S = 0.417, 15  # Table 2 / Table 1
 
@@ -76,11 +97,12 @@ def screening() -> list[dict[str, object]]:
     return designs
 
 
-def factorial(known: list[dict[str, object]]) -> list[dict[str, object]]:
+def factorial(known: list[dict[str, object]], factors: list[str],
+              fixed: dict[str, object]) -> list[dict[str, object]]:
     out = []
-    for combo in itertools.product(*[FACTORS[n] for n in FACTORIAL]):
-        levels = {n: FIXED.get(n, FACTORS[n][0]) for n in FACTORS}
-        levels.update(dict(zip(FACTORIAL, combo)))
+    for combo in itertools.product(*[FACTORS[n] for n in factors]):
+        levels = {n: fixed.get(n, FACTORS[n][0]) for n in FACTORS}
+        levels.update(dict(zip(factors, combo)))
         if levels not in known and levels not in out:
             out.append(levels)
     return out
@@ -92,11 +114,31 @@ def _variant(levels: dict[str, object]) -> str:
     return f'      - {{label: "{_label(levels)}", model: {{{body}}}}}'
 
 
+#: Fig. 5's panels (a), (d), (e) are plotted from Omega = 0; the harmonic
+#: balance needs Omega > 0.  The range below SPLIT is its own case (the
+#: reading's "fig5_low", pgreport/report/paper_features.toml [audit]), from
+#: LOW on, with the core's default point limit: there the continuation
+#: passes superharmonic resonances (H = 3) in small steps, and a branch that
+#: ran out of points there would lose the main range too.  Measured at H = 3
+#: (HBM with stability): defaults 2344 points, 50 s over 0.02-0.26 (2342
+#: points, 45 s from 0.05: the cost is not at the bottom), against 613
+#: points, 12 s over 0.25-2.0; module 0.25 mm 1079 points, 17 s.  Before
+#: the core kept a point whose Floquet eigensolver fails (stability unknown),
+#: module 0.25 mm lost its whole low branch there.  [0, LOW) is not
+#: computed: the period 2 pi / Omega grows without bound, the motion there
+#: is quasi-static (the lowest natural frequency is 0.29 at the defaults,
+#: 0.075 with module 0.25 mm).
+LOW, SPLIT = 0.02, 0.25
+
+
 def _studies(stage: str, designs: list[dict[str, object]]) -> list[str]:
     variants = "\n".join(_variant(d) for d in designs)
     return [
         f"  - name: {stage}_fig5\n    title: \"{stage}: Fig. 5 (Table 2's e) per reading\"\n"
-        f"    solver: {{hbm: {{omega_range: [0.25, 2.0]}}}}\n    variants:\n{variants}",
+        f"    solver: {{hbm: {{omega_range: [{SPLIT}, 2.0]}}}}\n    variants:\n{variants}",
+        f"  - name: {stage}_fig5_low\n    title: \"{stage}: Fig. 5 below Ω = {SPLIT} per reading\"\n"
+        f"    solver: {{hbm: {{omega_range: [{LOW}, {SPLIT}], max_points: 5000}}}}\n"
+        f"    variants:\n{variants}",
         f"  - name: {stage}_fig7\n    title: \"{stage}: Fig. 7, k̂ of k_rp1 per reading\"\n"
         f"    parameter: khat.rp1\n    values: [0.0, 0.2, 0.4]\n    outputs: [X_rd1]\n    variants:\n{variants}",
         f"  - name: {stage}_fig8\n    title: \"{stage}: Fig. 8, e = 0.2 and 4 per reading (e = 2 is Fig. 5's case)\"\n"
@@ -106,7 +148,8 @@ def _studies(stage: str, designs: list[dict[str, object]]) -> list[str]:
 
 HEADER = """\
 # The audit "Which reading of the paper reproduces it?" (issue 12).
-# Generated by tools/readings_design.py (edit FACTORS / FACTORIAL there and
+# Generated by tools/readings_design.py (edit FACTORS there, the factorial in
+# pgreport/report/paper_features.toml [factorial], and
 # rerun it, or add variants here by hand: every variant is one reading).
 # Each reading is scored against the paper's features
 # (pgreport/report/paper_features.toml) by pgreport/report/readings.py; the
@@ -136,7 +179,8 @@ studies:
 
 def main() -> None:
     first = screening()
-    second = factorial(first) if FACTORIAL else []
+    factors, fixed = _stage_two()
+    second = factorial(first, factors, fixed) if factors else []
     text = HEADER + "\n".join(_studies("screening", first) + (_studies("factorial", second) if second else []))
     text += "\nreport:\n  title: \"Sun & Hu (2003): which reading of the paper reproduces it\"\n"
     text += "  output: report/readings\n  pdf: false\n"

@@ -30,8 +30,7 @@ from ..regimes import REGIMES, regime_name
 from ..regimes import worst_regime as worst_per_point
 from .tables import dual_valued_regions
 
-__all__ = ["X_S_READINGS", "Reading", "collect_readings", "load_features", "main_effects",
-           "score_reading", "score_table"]
+__all__ = ["X_S_READINGS", "Reading", "collect_readings", "load_features", "score_reading", "score_table"]
 
 #: What the paper's "X_s" (Fig. 5(d)) plots: the transverse xi_s; the
 #: radial displacement sqrt(xi^2 + eta^2), from stored fundamental
@@ -58,6 +57,7 @@ class Reading:
     params: Parameters
     stages: list[str] = field(default_factory=list)
     fig5: CaseRecord | None = None
+    fig5_low: CaseRecord | None = None  # Fig. 5's case below the main range (audit fig5_low)
     fig7: list[CaseRecord] = field(default_factory=list)   # by k-hat of k_rp1
     fig8: list[CaseRecord] = field(default_factory=list)   # by e, Fig. 5's case included
 
@@ -115,7 +115,9 @@ def collect_readings(results: StudyResults, features: dict[str, Any]) -> list[Re
         if stage not in reading.stages:
             reading.stages.append(stage)
         paths = [p for p, _ in case.values]
-        if not paths and reading.fig5 is None:
+        if case.study == f"{stage}_{audit['fig5_low']}":
+            reading.fig5_low = reading.fig5_low or case
+        elif not paths and reading.fig5 is None:
             reading.fig5, reading.params = case, params
         elif paths == [audit["fig7_parameter"]] and not _has(reading.fig7, case):
             reading.fig7.append(case)
@@ -180,7 +182,29 @@ def decades_outside(peak: float, axis: list[float], band: list[float], cap: floa
 
 
 def _panel_cases(reading: Reading, which: str) -> list[CaseRecord]:
-    return {"fig5": [reading.fig5] if reading.fig5 else [], "fig7": reading.fig7, "fig8": reading.fig8}[which]
+    """The cases a panel compares with: Fig. 5's are its main range and the
+    range below it (when computed), so a panel plotted from Omega = 0 is
+    scored over all of it that was computed."""
+    fig5 = [c for c in (reading.fig5, reading.fig5_low) if c is not None]
+    return {"fig5": fig5, "fig7": reading.fig7, "fig8": reading.fig8}[which]
+
+
+def _joined(cases: list[CaseRecord]) -> dict[str, Any]:
+    """One branch dict (omega, amplitude) of several cases' HBM branches,
+    with a NaN amplitude (at a repeated finite omega) between them, so that
+    no segment bridges two cases."""
+    parts = [c.data["hbm"] for c in cases]
+    names = set.intersection(*(set(h["amplitude"]) for h in parts))
+
+    def cat(arrays: list[Any], gap: bool) -> np.ndarray:
+        out: list[np.ndarray] = []
+        for a in arrays:
+            a = np.asarray(a, dtype=float)
+            out += [a, np.array([np.nan if gap or a.size == 0 else a[-1]])]
+        return np.concatenate(out[:-1])
+
+    return {"omega": cat([h["omega"] for h in parts], gap=False),
+            "amplitude": {n: cat([h["amplitude"][n] for h in parts], gap=True) for n in names}}
 
 
 def _panels(reading: Reading, features: dict[str, Any], x_s: str) -> tuple[dict[str, Any], float, str]:
@@ -209,11 +233,13 @@ def _panels(reading: Reading, features: dict[str, Any], x_s: str) -> tuple[dict[
 
 
 def resonance_distance(reading: Reading, features: dict[str, Any]) -> tuple[int, float]:
-    """|peaks found - 5| / 5 over the Fig. 5 outputs (claims' peak finder)."""
+    """|peaks found - 5| / 5 over the Fig. 5 outputs (claims' peak finder),
+    over the main range and the range below it (``_joined``): the
+    superharmonic peaks of the low range count too."""
     f = features["resonances"]
     if reading.fig5 is None:
         return -1, 1.0
-    hbm = reading.fig5.data["hbm"]
+    hbm = _joined(_panel_cases(reading, "fig5"))
     count = len([w for w in branch_peaks(hbm, f["outputs"]) if f["omega"][0] <= w <= f["omega"][1]])
     return count, abs(count - f["count"]) / f["count"]
 
@@ -354,22 +380,3 @@ def score_table(readings: list[Reading], features: dict[str, Any]) -> list[dict[
     """Every reading under every X_s reading, best (lowest score) first."""
     rows = [score_reading(r, features, x_s) for r in readings if r.fig5 is not None for x_s in X_S_READINGS]
     return sorted(rows, key=lambda r: r["score"])
-
-
-def main_effects(rows: list[dict[str, Any]], stage: str = "screening") -> list[dict[str, Any]]:
-    """Screening main effects: for each choice column, mean score at each
-    level minus the mean at the default level (rows of ``stage``, X_s =
-    xi_s), largest effect first."""
-    from ..model.parameters import sun_hu_2003
-
-    base = Reading("defaults", sun_hu_2003()).choices()
-    mine = [r for r in rows if stage in r["stage"].split("+") and r["x_s"] == X_S_READINGS[0]]
-    effects = []
-    for column, default in base.items():
-        at_default = [r["score"] for r in mine if r[column] == default]
-        for level in sorted({r[column] for r in mine} - {default}, key=str):
-            others = [r["score"] for r in mine if r[column] == level]
-            if at_default and others:
-                effects.append({"choice": column, "level": level, "default": default, "runs": len(others),
-                                "effect": float(np.mean(others) - np.mean(at_default))})
-    return sorted(effects, key=lambda e: -abs(e["effect"]))

@@ -19,7 +19,8 @@ import numpy as np
 
 from ..runs.results import ResultsError, StudyResults, load_results
 from ..runs.store import atomic_write_bytes
-from .readings import Reading, collect_readings, load_features, main_effects, score_table
+from .readings import X_S_READINGS, Reading, collect_readings, load_features, score_table
+from .readings_effects import factorial_choice, main_effects
 
 __all__ = ["READINGS_FOLDER", "readings_section", "unexplained"]
 
@@ -78,6 +79,8 @@ def _section(readings: list[Reading], features: dict[str, Any], out: Path,
              audit: StudyResults) -> dict[str, Any]:
     rows = score_table(readings, features)
     _write_csv(out / "data" / "readings.csv", rows)
+    effects = main_effects(rows)
+    _write_csv(out / "data" / "readings_effects.csv", effects)
     best_row = rows[0]
     best = next(r for r in readings if r.name == best_row["reading"]
                 and r.choices() == {k: best_row[k] for k in r.choices()})
@@ -90,7 +93,10 @@ def _section(readings: list[Reading], features: dict[str, Any], out: Path,
         "error": "",
         "rows": rows,
         "columns": _columns(features),
-        "effects": main_effects(rows),
+        "readings": len(readings),
+        "x_s_readings": list(X_S_READINGS),
+        "effects": effects,
+        "factorial": _factorial(rows, effects, features),
         "best": best_row,
         "default": default_row,
         "figures": figures,
@@ -103,6 +109,24 @@ def _section(readings: list[Reading], features: dict[str, Any], out: Path,
         "csv": "data/readings.csv",
         "source": str(audit.manifest.get("source", "")),
     }
+
+
+def _factorial(rows: list[dict[str, Any]], effects: list[dict[str, Any]],
+               features: dict[str, Any]) -> dict[str, Any]:
+    """The factorial stage: its rule, the choices the rule gives on this
+    screening against those the study was built with (paper_features.toml
+    [factorial]), and its score rows (every X_s reading), best first."""
+    rule = features["factorial"]
+    now = factorial_choice(effects, rule)
+    built = {"factors": list(rule["factors"]), "fixed": dict(rule["fixed"])}
+    same = now["factors"] == built["factors"] and {k: str(v) for k, v in now["fixed"].items()} == {
+        k: str(v) for k, v in built["fixed"].items()}
+    # The 2^k cells: every reading (of either stage) with the fixed levels
+    # elsewhere; the generator leaves out cells the screening computed.
+    cells = [r for r in rows if built["factors"]
+             and all(str(r[c]) == str(v) for c, v in built["fixed"].items())]
+    return {"threshold": rule["threshold"], "max_factors": rule["max_factors"], "rule": now, "built": built,
+            "agrees": same, "rows": cells, "cells": 2 ** len(built["factors"])}
 
 
 def _columns(features: dict[str, Any]) -> list[tuple[str, str]]:
