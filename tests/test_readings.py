@@ -355,3 +355,27 @@ def test_main_effects_recover_an_additive_score_and_the_rule_picks_the_largest()
     assert choice["factors"] == ["module_mm", "backlash_reading", "damping_rule"]       # 0.25 is the 4th
     assert choice["fixed"]["load_at"] == "input" and choice["fixed"]["stiffness_labels"] == "swapped"
     assert choice["fixed"]["stiffness_phase"] == "cosine" and "damping_rule" not in choice["fixed"]
+
+
+def test_factorial_choices_agree_with_the_stored_screening_effects():
+    """paper_features.toml [factorial] (what the audit study was built with)
+    is the rule applied to the screening effects of the run it came from
+    (its report's data/readings_effects.csv, kept in tests/data)."""
+    from pathlib import Path
+
+    from pgreport.report.readings_effects import factorial_choice
+
+    stored = Path(__file__).parent / "data" / "readings_screening_effects.csv"
+    effects = [{**r, "runs": int(r["runs"]), "effect": float(r["effect"])}
+               for r in csv.DictReader(stored.read_text().splitlines())]
+    rule = rd.load_features()["factorial"]
+    choice = factorial_choice(effects, rule)
+    assert choice["factors"] == rule["factors"]
+    assert {k: str(v) for k, v in choice["fixed"].items()} == {k: str(v) for k, v in rule["fixed"].items()}
+    assert 3 <= len(rule["factors"]) <= rule["max_factors"]
+    # Each factor's screening effect is at least the threshold, and none is
+    # inert at the fixed levels (mesh_damping under modal damping).
+    assert all(abs(choice["effects"][c]) >= rule["threshold"] for c in rule["factors"])
+    for factor in rule["factors"]:
+        for other, level in rule["inert_when"].get(factor, {}).items():
+            assert str(rule["fixed"].get(other)) != str(level)

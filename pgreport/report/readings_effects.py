@@ -12,7 +12,8 @@ scored under each), so its effect is a paired difference over all readings.
 
 The rule (``paper_features.toml`` [factorial]): the factorial takes the
 choices whose |main effect| is at least ``threshold``, the ``max_factors``
-largest; every other choice is fixed at its better screening level.
+largest; every other choice is fixed at its better screening level; a
+choice that is inert at those fixed levels (``inert_when``) is no factor.
 """
 from __future__ import annotations
 
@@ -89,11 +90,23 @@ def factorial_choice(effects: list[dict[str, Any]], rule: dict[str, Any]) -> dic
     negative, else the default).  ``factors`` in order of |effect|; X_s is
     not a factor (the report scores every X_s reading anyway)."""
     two_level = [e for e in effects if e["choice"] != "x_s" and e["runs"] > 1]
-    factors = [e["choice"] for e in two_level if abs(e["effect"]) >= rule["threshold"]][: rule["max_factors"]]
+    large = [e["choice"] for e in two_level if abs(e["effect"]) >= rule["threshold"]]
+    inert = rule.get("inert_when", {})
+    factors: list[str] = []
     fixed: dict[str, Any] = {}
-    for e in sorted(effects, key=lambda e: e["effect"]):
-        if e["choice"] in factors or e["choice"] == "x_s" or e["choice"] in fixed:
-            continue
-        fixed[e["choice"]] = e["level"] if e["effect"] < 0 else e["default"]
+    for _ in range(len(large) + 1):  # fixing a choice can make a factor inert: choose again
+        factors = [c for c in large if not _inert(c, fixed, inert)][: rule["max_factors"]]
+        fixed = {}
+        for e in sorted(effects, key=lambda e: e["effect"]):
+            if e["choice"] not in factors and e["choice"] != "x_s" and e["choice"] not in fixed:
+                fixed[e["choice"]] = e["level"] if e["effect"] < 0 else e["default"]
+        if not any(_inert(c, fixed, inert) for c in factors):
+            break
     return {"factors": factors, "fixed": fixed,
             "effects": {e["choice"]: e["effect"] for e in two_level if e["choice"] in factors}}
+
+
+def _inert(choice: str, fixed: dict[str, Any], inert: dict[str, dict[str, Any]]) -> bool:
+    """Does ``choice`` change nothing at these fixed levels (``inert_when``:
+    e.g. mesh_damping under damping_rule = modal, which has no mesh dampers)?"""
+    return any(str(fixed.get(c)) == str(v) for c, v in inert.get(choice, {}).items())
