@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import copy
 import csv
+import dataclasses
 import math
 
 import numpy as np
@@ -379,3 +380,18 @@ def test_factorial_choices_agree_with_the_stored_screening_effects():
     for factor in rule["factors"]:
         for other, level in rule["inert_when"].get(factor, {}).items():
             assert str(rule["fixed"].get(other)) != str(level)
+
+
+def test_fig5_panels_and_resonances_cover_the_range_below_the_main_case():
+    features = rd.load_features()
+    reading = _synthetic_reading()
+    before = rd.score_reading(reading, features)
+    w = np.linspace(0.02, 0.25, 231)
+    low = _case([], _branch(w, {"X_hs": 0.3 / (1 + ((w - 0.1) / 0.01) ** 2)}))
+    after = rd.score_reading(dataclasses.replace(reading, fig5_low=low), features)
+    assert before["d_fig5a"] == 0.0
+    assert after["fig5a_peak"] == pytest.approx(0.3, rel=1e-6)           # Fig. 5(a) is plotted from 0
+    assert after["d_fig5a"] == pytest.approx(math.log10(6.0))             # 6x the axis maximum 0.05
+    # One more resonance (Omega = 0.1; the X_hs peak at 1.2 keeps its 5 % prominence).
+    assert after["fig5b_peak"] == before["fig5b_peak"]                    # (b) from 0.6: unchanged
+    assert after["resonance_count"] == before["resonance_count"] + 1

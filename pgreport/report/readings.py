@@ -57,9 +57,9 @@ class Reading:
     params: Parameters
     stages: list[str] = field(default_factory=list)
     fig5: CaseRecord | None = None
-    fig5_low: CaseRecord | None = None  # Fig. 5's case below the main range (audit fig5_low)
     fig7: list[CaseRecord] = field(default_factory=list)   # by k-hat of k_rp1
     fig8: list[CaseRecord] = field(default_factory=list)   # by e, Fig. 5's case included
+    fig5_low: CaseRecord | None = None  # Fig. 5's case below the main range (audit fig5_low)
 
     def choices(self) -> dict[str, Any]:
         """The reading's choices as table columns."""
@@ -213,6 +213,7 @@ def _panels(reading: Reading, features: dict[str, Any], x_s: str) -> tuple[dict[
     row: dict[str, Any] = {}
     dist: dict[str, float] = {}
     alt: dict[str, float] = {}
+    alt_ratio: dict[str, float] = {}
     for panel in features["panels"]:
         cases = _panel_cases(reading, panel["case"])
         peak = panel_peak(cases, panel["output"], panel["omega"], x_s) if cases else float("nan")
@@ -223,9 +224,11 @@ def _panels(reading: Reading, features: dict[str, Any], x_s: str) -> tuple[dict[
             a = panel["alternative"]
             alt_peak = panel_peak(cases, panel["output"], a["omega"], x_s) if cases else float("nan")
             alt[panel["key"]] = decades_outside(alt_peak, a["axis"], band, cap)
+            alt_ratio[panel["key"]] = alt_peak / a["axis"][1] if np.isfinite(alt_peak) else float("nan")
     cd = "as_listed"
     if alt and sum(alt.values()) < sum(dist[k] for k in alt):
         dist.update(alt)
+        row.update({f"{k}_ratio": v for k, v in alt_ratio.items()})  # against the axis scored
         cd = "swapped"
     for key, d in dist.items():
         row[f"d_{key}"] = d
