@@ -443,3 +443,19 @@ def test_exact_forces_are_continuous_near_grazing(name, overrides, old_jump):
     r_aft = np.array([aft.residual(z + s * t) for s in steps])
     assert np.abs(r_exact - r_aft).max() < 1e-4
     assert np.linalg.norm(np.diff(r_exact, axis=0), axis=1).max() < 1e-8
+
+
+def test_failed_stability_eigensolver_keeps_the_point_with_stability_unknown():
+    """Module 0.25 mm at Omega = 0.02 (a long period): Eigen's eigensolver
+    fails on the monodromy matrix.  The solution stays (the continuation
+    once lost its whole branch, a single solve raised), marked unknown."""
+    from pgreport.solvers import hbm
+
+    m = pg.PlanetaryModel(pg.parameters.sun_hu_2003().replace(module=0.25e-3))
+    point = hbm.solve(m, 0.02, harmonics=3)
+    assert point.converged and not point.stability_known and not point.stable
+    branch = hbm.continuation(m, (0.02, 0.03), harmonics=3)
+    assert branch.omega.min() == pytest.approx(0.02) and branch.omega.max() == pytest.approx(0.03)
+    assert not branch.stability_known.all()
+    # Where the eigensolver works, stability is there as before.
+    assert hbm.solve(m, 0.1, harmonics=3).stability_known

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace pg {
 namespace {
@@ -108,15 +109,29 @@ HillStability hbm_stability(HarmonicBalance& hb, const Eigen::VectorXd& z,
   return hill_stability(d0, d1, d2, hb.system().dofs(), period, so.tolerance);
 }
 
+// Stability of s (when enabled).  The eigensolver can fail on the monodromy
+// matrix of a long period (low Omega: entries spanning hundreds of
+// decades); the point then keeps stability_computed = false (unknown)
+// instead of failing the solve or losing a whole branch.
+namespace {
+void add_stability(HarmonicBalance& hb, const Eigen::VectorXd& z, const StabilityOptions& so,
+                   HbmSolution& s) {
+  if (!so.enabled) return;
+  try {
+    s.stability = hbm_stability(hb, z, so);
+    s.stability_computed = true;
+  } catch (const std::runtime_error&) {
+    s.stability_computed = false;
+  }
+}
+}  // namespace
+
 HbmSolution hbm_postprocess(HarmonicBalance& hb, const Eigen::VectorXd& z,
                             const StabilityOptions& so) {
   HbmSolution s;
   s.z = z;
   s.outputs = hb.outputs(z);
-  if (so.enabled) {
-    s.stability = hbm_stability(hb, z, so);
-    s.stability_computed = true;
-  }
+  add_stability(hb, z, so, s);
   return s;
 }
 
@@ -183,8 +198,7 @@ HbmBranch hbm_continuation(const System& system, const HbmOptions& options,
     branch.output_seconds += since(ta);
     if (so.enabled) {
       const auto tb = Clock::now();
-      s.stability = hbm_stability(hb, z, so);
-      s.stability_computed = true;
+      add_stability(hb, z, so, s);
       branch.stability_seconds += since(tb);
     }
     return s;

@@ -65,6 +65,8 @@ HillStability hbm_stability(HarmonicBalance& hb, const Eigen::VectorXd& z,
                             const StabilityOptions& stability);
 
 // Postprocessing of a converged z (outputs and, if enabled, stability).
+// Where the stability eigensolver fails (a long period at low Omega),
+// stability_computed stays false: the point is kept, its stability unknown.
 HbmSolution hbm_postprocess(HarmonicBalance& hb, const Eigen::VectorXd& z,
                             const StabilityOptions& stability);
 
