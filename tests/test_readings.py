@@ -142,7 +142,8 @@ def test_best_fit_set_is_a_named_set_and_the_default_is_untouched():
     p, best = sun_hu_2003(), load_set("sun_hu_2003_best_fit")
     assert best.name == "sun_hu_2003_best_fit"
     assert rd.Reading("best", best).choices() == {**rd.Reading("default", p).choices(),
-                                                  "damping_rule": "meshes_only"}
+                                                  "backlash_reading": "full", "damping_rule": "modal",
+                                                  "I_s": "ring", "stiffness_phase": "sine"}
     # Tables 1-2 themselves are the same numbers in both sets.
     for name in ("m_s", "m_p", "I_h", "I_p", "I_c", "I_l", "k_sp_m", "k_rp_a", "e_sp_a", "b_sp", "zeta", "T_h"):
         assert getattr(best, name) == getattr(p, name)
