@@ -396,3 +396,29 @@ def test_fig5_panels_and_resonances_cover_the_range_below_the_main_case():
     # One more resonance (Omega = 0.1; the X_hs peak at 1.2 keeps its 5 % prominence).
     assert after["fig5b_peak"] == before["fig5b_peak"]                    # (b) from 0.6: unchanged
     assert after["resonance_count"] == before["resonance_count"] + 1
+
+
+def test_report_reads_the_factorial_from_the_stored_stage_and_flags_a_mismatch():
+    import itertools
+
+    from pgreport.report.readings_effects import main_effects
+    from pgreport.report.readings_report import _factorial
+
+    coefficients = dict(zip(OTHER, (0.5, -0.4, 0.05, -0.3, 0.0, 0.25, -0.1, 0.15, 0.02)))
+    rows = _screening_rows(coefficients, meshes_only=0.6)
+    effects = main_effects(rows)
+    base = rd.Reading("d", sun_hu_2003()).choices()
+    fixed = {"damping_rule": "modal", "backlash_reading": "full"}         # as the rule would fix them ...
+    cells = []
+    for a, b in itertools.product((base["module_mm"], OTHER["module_mm"]), (base["load_at"], OTHER["load_at"])):
+        levels = {**base, **fixed, "stiffness_labels": "swapped", "module_mm": a, "load_at": b}
+        cells += [{"reading": f"f{a}{b}", "stage": "factorial", "x_s": x, **levels, "score": 1.0}
+                  for x in rd.X_S_READINGS]
+    features = copy.deepcopy(rd.load_features())
+    features["factorial"].update(threshold=0.2, max_factors=3)
+    out = _factorial(rows + cells, effects, features)
+    # ... but the stored stage varies module and load only: read from the rows, not from the data file.
+    assert out["built"]["factors"] == ["module_mm", "load_at"]
+    assert out["built"]["fixed"]["backlash_reading"] == "full"
+    assert out["rule"]["factors"] == ["module_mm", "backlash_reading", "damping_rule"] and not out["agrees"]
+    assert out["cells"] == 4 and len(out["rows"]) == 4 * len(rd.X_S_READINGS)

@@ -58,8 +58,9 @@ def _stage_two() -> tuple[list[str], dict[str, object]]:
     factors = [_factor(c) for c in f["factors"]]
     fixed = {_factor(c): _level(c, v) for c, v in f["fixed"].items() if _factor(c) in FACTORS}
     unknown = [c for c in list(f["factors"]) + list(f["fixed"]) if _factor(c) not in FACTORS]
-    if unknown:
-        raise SystemExit(f"paper_features.toml [factorial]: unknown choices {unknown}; valid: {list(FACTORS)}")
+    if unknown:  # bad input: name the field, exit 2 (as pgreport's CLI)
+        print(f"paper_features.toml [factorial]: unknown choices {unknown}; valid: {list(FACTORS)}", file=sys.stderr)
+        raise SystemExit(2)
     return factors, fixed
 
 

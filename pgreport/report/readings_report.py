@@ -114,17 +114,20 @@ def _section(readings: list[Reading], features: dict[str, Any], out: Path,
 def _factorial(rows: list[dict[str, Any]], effects: list[dict[str, Any]],
                features: dict[str, Any]) -> dict[str, Any]:
     """The factorial stage: its rule, the choices the rule gives on this
-    screening against those the study was built with (paper_features.toml
-    [factorial]), and its score rows (every X_s reading), best first."""
+    screening against those the stored factorial stage varies and fixes,
+    and its 2^k cells (every reading, of either stage, at the fixed levels;
+    every X_s reading), best first."""
+    from ..model.parameters import sun_hu_2003
+
     rule = features["factorial"]
     now = factorial_choice(effects, rule)
-    built = {"factors": list(rule["factors"]), "fixed": dict(rule["fixed"])}
-    same = now["factors"] == built["factors"] and {k: str(v) for k, v in now["fixed"].items()} == {
-        k: str(v) for k, v in built["fixed"].items()}
-    # The 2^k cells: every reading (of either stage) with the fixed levels
-    # elsewhere; the generator leaves out cells the screening computed.
-    cells = [r for r in rows if built["factors"]
-             and all(str(r[c]) == str(v) for c, v in built["fixed"].items())]
+    staged = [r for r in rows if "factorial" in r["stage"].split("+") and r["x_s"] == X_S_READINGS[0]]
+    levels = {c: {str(r[c]) for r in staged} for c in Reading("", sun_hu_2003()).choices()} if staged else {}
+    built = {"factors": [c for c, v in levels.items() if len(v) > 1],
+             "fixed": {c: next(iter(v)) for c, v in levels.items() if len(v) == 1}}
+    same = bool(staged) and set(now["factors"]) == set(built["factors"]) and {
+        k: str(v) for k, v in now["fixed"].items()} == built["fixed"]
+    cells = [r for r in rows if built["factors"] and all(str(r[c]) == v for c, v in built["fixed"].items())]
     return {"threshold": rule["threshold"], "max_factors": rule["max_factors"], "rule": now, "built": built,
             "agrees": same, "rows": cells, "cells": 2 ** len(built["factors"])}
 
