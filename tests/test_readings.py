@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import copy
 import csv
+import dataclasses
 import math
 
 import numpy as np
@@ -141,7 +142,8 @@ def test_best_fit_set_is_a_named_set_and_the_default_is_untouched():
     p, best = sun_hu_2003(), load_set("sun_hu_2003_best_fit")
     assert best.name == "sun_hu_2003_best_fit"
     assert rd.Reading("best", best).choices() == {**rd.Reading("default", p).choices(),
-                                                  "damping_rule": "meshes_only"}
+                                                  "backlash_reading": "full", "damping_rule": "modal",
+                                                  "I_s": "ring", "stiffness_phase": "sine"}
     # Tables 1-2 themselves are the same numbers in both sets.
     for name in ("m_s", "m_p", "I_h", "I_p", "I_c", "I_l", "k_sp_m", "k_rp_a", "e_sp_a", "b_sp", "zeta", "T_h"):
         assert getattr(best, name) == getattr(p, name)
@@ -278,3 +280,145 @@ def test_no_reading_explains_lists_the_features_every_reading_misses():
     assert not any(line.startswith("Fig. 5(d)") for line in lines)
     assert any(line.startswith("Fig. 4") for line in lines)  # printed labels leave Fig. 4's ranges
     assert not any(line.startswith("Fig. 5(a)") for line in lines)
+
+
+# X_s as the sun's rotation ---------------------------------------------------
+
+def test_sun_rotation_is_x_s_minus_twice_x_c_of_the_state():
+    m = _model()
+    row = m.state_outputs()["u_s"]
+    rng = np.random.default_rng(12)
+    q = rng.normal(size=row.size)
+    # Hand computation from the physical state (MODEL.md section 1): any
+    # rigid motion (x_s, x_c) = (2, 1) theta added to it changes nothing.
+    x = m.physical_coordinates(q, rigid=rng.normal())
+    names = m.physical_names
+    assert row @ q == pytest.approx(x[names.index("x_s")] - 2 * x[names.index("x_c")], rel=1e-12)
+    assert m.rigid_mode[names.index("x_s")] == pytest.approx(2 * m.rigid_mode[names.index("x_c")])
+
+
+def test_stored_sun_rotation_agrees_with_the_mesh_deflections_of_a_solution():
+    from pgreport.solvers import hbm
+
+    # One sun-planet error 1.5x the others: the transverse terms are not zero.
+    m = _model(per_mesh={"sp1": {"e_a": 30e-6}})
+    branch = hbm.continuation(m, (1.30, 1.34), harmonics=3, stability=False)
+    u = hbm.state_amplitude(branch, m.state_outputs()["u_s"])
+    # Independently, from the core's output coefficients (MODEL.md section 2):
+    # x_s - 2 x_c = X_sd1 + X_rd1 + xi sin(phi_1 - alpha) - eta cos(phi_1 - alpha)
+    # + e_sp1 + e_rp1, phi_1 = 0, the errors' first harmonic in b_c units.
+    c = branch.coefficients
+    alpha = math.radians(20.0)
+    errors = [m.system.elements[k].excitation for k in (0, 3)]            # sp1, rp1
+    a1 = c["X_sd1"][:, 1] + c["X_rd1"][:, 1] - math.sin(alpha) * c["xi_s"][:, 1] - math.cos(alpha) * c["eta_s"][:, 1]
+    b1 = c["X_sd1"][:, 2] + c["X_rd1"][:, 2] - math.sin(alpha) * c["xi_s"][:, 2] - math.cos(alpha) * c["eta_s"][:, 2]
+    a1 += sum(e.cos_coeffs[0] for e in errors)
+    b1 += sum(e.sin_coeffs[0] for e in errors)
+    assert np.abs(c["xi_s"][:, 1:3]).max() > 1e-3                          # the check sees the transverse term
+    np.testing.assert_allclose(u, np.hypot(a1, b1), rtol=1e-9, atol=1e-12)
+    assert u.min() > 0.1
+
+
+# Screening effects and the factorial's choices --------------------------------
+
+OTHER = {"module_mm": 0.25, "backlash_reading": "full", "error_reading": "peak_to_peak", "damping_rule": "modal",
+         "I_s": "ring", "load_at": "output", "stiffness_labels": "swapped", "stiffness_phase": "sine",
+         "mesh_damping": "contact"}
+
+
+def _screening_rows(coefficients: dict[str, float], meshes_only: float) -> list[dict]:
+    """A 12-run Plackett-Burman screening (plus meshes_only once) with an
+    additive score: the main effects must come back exactly."""
+    base = rd.Reading("d", sun_hu_2003()).choices()
+    generator = "++-+++---+-"
+    signs = [generator[-k:] + generator[:-k] for k in range(11)] + ["-" * 11]
+    rows = []
+    for i, s in enumerate(signs):
+        levels = {c: OTHER[c] if s[j] == "+" else base[c] for j, c in enumerate(base)}
+        score = 1.0 + sum(coefficients[c] for j, c in enumerate(base) if s[j] == "+")
+        rows += [{"reading": f"r{i}", "stage": "screening", "x_s": x, **levels, "score": score + 0.1 * k}
+                 for k, x in enumerate(rd.X_S_READINGS)]
+    rows += [{"reading": "m", "stage": "screening", "x_s": x, **base, "damping_rule": "meshes_only",
+              "score": 1.0 + meshes_only + 0.1 * k} for k, x in enumerate(rd.X_S_READINGS)]
+    return rows
+
+
+def test_main_effects_recover_an_additive_score_and_the_rule_picks_the_largest():
+    from pgreport.report.readings_effects import factorial_choice, main_effects
+
+    coefficients = dict(zip(OTHER, (0.5, -0.4, 0.05, -0.3, 0.0, 0.25, -0.1, 0.15, 0.02)))
+    effects = {(e["choice"], e["level"]): e for e in main_effects(_screening_rows(coefficients, meshes_only=-0.6))}
+    for column, c in coefficients.items():
+        assert effects[(column, OTHER[column])]["effect"] == pytest.approx(c, abs=1e-12)
+        assert effects[(column, OTHER[column])]["runs"] == 6
+    assert effects[("damping_rule", "meshes_only")]["effect"] == pytest.approx(-0.6)   # one at a time
+    assert effects[("x_s", "rotation")]["effect"] == pytest.approx(0.2)                 # paired
+    choice = factorial_choice(list(effects.values()), {"threshold": 0.2, "max_factors": 3})
+    assert choice["factors"] == ["module_mm", "backlash_reading", "damping_rule"]       # 0.25 is the 4th
+    assert choice["fixed"]["load_at"] == "input" and choice["fixed"]["stiffness_labels"] == "swapped"
+    assert choice["fixed"]["stiffness_phase"] == "cosine" and "damping_rule" not in choice["fixed"]
+
+
+def test_factorial_choices_agree_with_the_stored_screening_effects():
+    """paper_features.toml [factorial] (what the audit study was built with)
+    is the rule applied to the screening effects of the run it came from
+    (its report's data/readings_effects.csv, kept in tests/data)."""
+    from pathlib import Path
+
+    from pgreport.report.readings_effects import factorial_choice
+
+    stored = Path(__file__).parent / "data" / "readings_screening_effects.csv"
+    effects = [{**r, "runs": int(r["runs"]), "effect": float(r["effect"])}
+               for r in csv.DictReader(stored.read_text().splitlines())]
+    rule = rd.load_features()["factorial"]
+    choice = factorial_choice(effects, rule)
+    assert choice["factors"] == rule["factors"]
+    assert {k: str(v) for k, v in choice["fixed"].items()} == {k: str(v) for k, v in rule["fixed"].items()}
+    assert 3 <= len(rule["factors"]) <= rule["max_factors"]
+    # Each factor's screening effect is at least the threshold, and none is
+    # inert at the fixed levels (mesh_damping under modal damping).
+    assert all(abs(choice["effects"][c]) >= rule["threshold"] for c in rule["factors"])
+    for factor in rule["factors"]:
+        for other, level in rule["inert_when"].get(factor, {}).items():
+            assert str(rule["fixed"].get(other)) != str(level)
+
+
+def test_fig5_panels_and_resonances_cover_the_range_below_the_main_case():
+    features = rd.load_features()
+    reading = _synthetic_reading()
+    before = rd.score_reading(reading, features)
+    w = np.linspace(0.02, 0.25, 231)
+    low = _case([], _branch(w, {"X_hs": 0.3 / (1 + ((w - 0.1) / 0.01) ** 2)}))
+    after = rd.score_reading(dataclasses.replace(reading, fig5_low=low), features)
+    assert before["d_fig5a"] == 0.0
+    assert after["fig5a_peak"] == pytest.approx(0.3, rel=1e-6)           # Fig. 5(a) is plotted from 0
+    assert after["d_fig5a"] == pytest.approx(math.log10(6.0))             # 6x the axis maximum 0.05
+    # One more resonance (Omega = 0.1; the X_hs peak at 1.2 keeps its 5 % prominence).
+    assert after["fig5b_peak"] == before["fig5b_peak"]                    # (b) from 0.6: unchanged
+    assert after["resonance_count"] == before["resonance_count"] + 1
+
+
+def test_report_reads_the_factorial_from_the_stored_stage_and_flags_a_mismatch():
+    import itertools
+
+    from pgreport.report.readings_effects import main_effects
+    from pgreport.report.readings_report import _factorial
+
+    coefficients = dict(zip(OTHER, (0.5, -0.4, 0.05, -0.3, 0.0, 0.25, -0.1, 0.15, 0.02)))
+    rows = _screening_rows(coefficients, meshes_only=0.6)
+    effects = main_effects(rows)
+    base = rd.Reading("d", sun_hu_2003()).choices()
+    fixed = {"damping_rule": "modal", "backlash_reading": "full"}         # as the rule would fix them ...
+    cells = []
+    for a, b in itertools.product((base["module_mm"], OTHER["module_mm"]), (base["load_at"], OTHER["load_at"])):
+        levels = {**base, **fixed, "stiffness_labels": "swapped", "module_mm": a, "load_at": b}
+        cells += [{"reading": f"f{a}{b}", "stage": "factorial", "x_s": x, **levels, "score": 1.0}
+                  for x in rd.X_S_READINGS]
+    features = copy.deepcopy(rd.load_features())
+    features["factorial"].update(threshold=0.2, max_factors=3)
+    out = _factorial(rows + cells, effects, features)
+    # ... but the stored stage varies module and load only: read from the rows, not from the data file.
+    assert out["built"]["factors"] == ["module_mm", "load_at"]
+    assert out["built"]["fixed"]["backlash_reading"] == "full"
+    assert out["rule"]["factors"] == ["module_mm", "backlash_reading", "damping_rule"] and not out["agrees"]
+    assert out["cells"] == 4 and len(out["rows"]) == 4 * len(rd.X_S_READINGS)

@@ -19,7 +19,8 @@ import numpy as np
 
 from ..runs.results import ResultsError, StudyResults, load_results
 from ..runs.store import atomic_write_bytes
-from .readings import Reading, collect_readings, load_features, main_effects, score_table
+from .readings import X_S_READINGS, Reading, collect_readings, load_features, score_table
+from .readings_effects import factorial_choice, main_effects
 
 __all__ = ["READINGS_FOLDER", "readings_section", "unexplained"]
 
@@ -78,6 +79,8 @@ def _section(readings: list[Reading], features: dict[str, Any], out: Path,
              audit: StudyResults) -> dict[str, Any]:
     rows = score_table(readings, features)
     _write_csv(out / "data" / "readings.csv", rows)
+    effects = main_effects(rows)
+    _write_csv(out / "data" / "readings_effects.csv", effects)
     best_row = rows[0]
     best = next(r for r in readings if r.name == best_row["reading"]
                 and r.choices() == {k: best_row[k] for k in r.choices()})
@@ -90,7 +93,10 @@ def _section(readings: list[Reading], features: dict[str, Any], out: Path,
         "error": "",
         "rows": rows,
         "columns": _columns(features),
-        "effects": main_effects(rows),
+        "readings": len(readings),
+        "x_s_readings": list(X_S_READINGS),
+        "effects": effects,
+        "factorial": _factorial(rows, effects, features),
         "best": best_row,
         "default": default_row,
         "figures": figures,
@@ -103,6 +109,27 @@ def _section(readings: list[Reading], features: dict[str, Any], out: Path,
         "csv": "data/readings.csv",
         "source": str(audit.manifest.get("source", "")),
     }
+
+
+def _factorial(rows: list[dict[str, Any]], effects: list[dict[str, Any]],
+               features: dict[str, Any]) -> dict[str, Any]:
+    """The factorial stage: its rule, the choices the rule gives on this
+    screening against those the stored factorial stage varies and fixes,
+    and its 2^k cells (every reading, of either stage, at the fixed levels;
+    every X_s reading), best first."""
+    from ..model.parameters import sun_hu_2003
+
+    rule = features["factorial"]
+    now = factorial_choice(effects, rule)
+    staged = [r for r in rows if "factorial" in r["stage"].split("+") and r["x_s"] == X_S_READINGS[0]]
+    levels = {c: {str(r[c]) for r in staged} for c in Reading("", sun_hu_2003()).choices()} if staged else {}
+    built = {"factors": [c for c, v in levels.items() if len(v) > 1],
+             "fixed": {c: next(iter(v)) for c, v in levels.items() if len(v) == 1}}
+    same = bool(staged) and set(now["factors"]) == set(built["factors"]) and {
+        k: str(v) for k, v in now["fixed"].items()} == built["fixed"]
+    cells = [r for r in rows if built["factors"] and all(str(r[c]) == v for c, v in built["fixed"].items())]
+    return {"threshold": rule["threshold"], "max_factors": rule["max_factors"], "rule": now, "built": built,
+            "agrees": same, "rows": cells, "cells": 2 ** len(built["factors"])}
 
 
 def _columns(features: dict[str, Any]) -> list[tuple[str, str]]:
