@@ -446,16 +446,19 @@ def test_exact_forces_are_continuous_near_grazing(name, overrides, old_jump):
 
 
 def test_failed_stability_eigensolver_keeps_the_point_with_stability_unknown():
-    """Module 0.25 mm at Omega = 0.02 (a long period): Eigen's eigensolver
-    fails on the monodromy matrix.  The solution stays (the continuation
-    once lost its whole branch, a single solve raised), marked unknown."""
+    """Module 0.25 mm at Omega = 0.02 (a long period): with the per-sample
+    monodromy Eigen's eigensolver failed on its matrix, and the continuation
+    lost its whole branch (a single solve raised).  The point is kept either
+    way: since the monodromy integrates each contact piece exactly (Magnus,
+    cut at the crossings) the eigensolver succeeds there; where it fails, the
+    point is marked unknown, never stable."""
     from pgreport.solvers import hbm
 
     m = pg.PlanetaryModel(pg.parameters.sun_hu_2003().replace(module=0.25e-3))
     point = hbm.solve(m, 0.02, harmonics=3)
-    assert point.converged and not point.stability_known and not point.stable
+    assert point.converged and (point.stability_known or not point.stable)
     branch = hbm.continuation(m, (0.02, 0.03), harmonics=3)
     assert branch.omega.min() == pytest.approx(0.02) and branch.omega.max() == pytest.approx(0.03)
-    assert not branch.stability_known.all()
+    assert not (branch.stable & ~branch.stability_known).any()
     # Where the eigensolver works, stability is there as before.
     assert hbm.solve(m, 0.1, harmonics=3).stability_known

@@ -127,6 +127,10 @@ Eigen::MatrixXd HarmonicBalance::monodromy(const Eigen::Ref<const Eigen::VectorX
   const double step = 2.0 * M_PI / samples;
   const PhaseGrid& grid = phase_grid(samples);
   const Eigen::MatrixXd d = modal * grid.synthesis - eps * grid.excitation;  // m x samples
+  // Without stiffness ripple A is constant on a contact state: consecutive
+  // pieces of one state merge into one, integrated exactly (exp of h A; the
+  // Magnus commutator vanishes), a few pieces a period instead of `samples`.
+  const bool merge = constant_stiffness(system_);
   std::vector<Piece> pieces;
   pieces.reserve(static_cast<size_t>(samples + 4 * m));
   std::vector<double> cuts;
@@ -159,12 +163,15 @@ Eigen::MatrixXd HarmonicBalance::monodromy(const Eigen::Ref<const Eigen::VectorX
         pc.chi[j] = dead_zone_slope(dm, e.half_gap);
         pc.damper[j] = damper_acts(e, dm) ? system_.switched_damping()[j] : 0.0;
       }
+      if (merge && !pieces.empty() && pieces.back().chi == pc.chi && pieces.back().damper == pc.damper) {
+        pieces.back().b = pc.b;
+        continue;
+      }
       pieces.push_back(std::move(pc));
     }
   }
   return propagate(system_, 2.0 * M_PI * nu / omega, pieces,
-                   [&](int j, double ph) { return system_.element(j).stiffness.value(nu * ph); },
-                   constant_stiffness(system_));
+                   [&](int j, double ph) { return system_.element(j).stiffness.value(nu * ph); }, merge);
 }
 
 Eigen::MatrixXd contact_monodromy(const System& system, double omega, int samples) {

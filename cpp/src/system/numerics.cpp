@@ -16,6 +16,9 @@ double illinois_root(const std::function<double(double)>& f, double a, double fa
     double c = (a * fb - b * fa) / (fb - fa);
     // Keep the iterate strictly inside; bisect if it is not.
     if (!(c > std::min(a, b) && c < std::max(a, b))) c = 0.5 * (a + b);
+    // Two adjacent doubles: nothing lies between, so a tolerance below the
+    // spacing stops here, not after max_iterations evaluations at the same ends.
+    if (!(c > std::min(a, b) && c < std::max(a, b))) break;
     const double fc = f(c);
     if (std::isnan(fc)) break;
     if (fc == 0.0) return c;
