@@ -130,18 +130,21 @@ def nlvib_continuation(hb: GearPairHB, ds: float = NLVIB_STEP, max_points: int =
 
 def gear_pair_benchmark(repeats: int = 3) -> None:
     model = pg.GearPairModel(zeta=ZETA, Fm=FM, Fa=FA)
-    ours = []
+    ours, ours_cpu = [], []
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         b = pg.hbm.continuation(model, RANGE, harmonics=7)
         ours.append(time.perf_counter() - t0)
+        ours_cpu.append(time.process_time() - c0)
     t_ours = min(ours)
     hb = GearPairHB(7, 128)
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)  # fsolve's progress warnings at AFT corners
         pts, nl_folds, solves = nlvib_continuation(hb)
     t_nl = time.perf_counter() - t0
+    # CPU time too: on a loaded machine it is the steadier of the two.
+    cpu_ratio = (time.process_time() - c0) / min(ours_cpu)
     d = b.diagnostics
     print(f"baseline gear pair (zeta {ZETA}, Fm {FM}, Fa {FA}), Omega {RANGE[0]}..{RANGE[1]}, H = 7:")
     print(f"  ours (defaults: adaptive step, stability, certification): {t_ours * 1e3:.0f} ms (best of {repeats}), "
@@ -151,6 +154,7 @@ def gear_pair_benchmark(repeats: int = 3) -> None:
           f"{t_nl:.2f} s, {len(pts)} points, {len(nl_folds)} folds")
     print(f"  folds ours  : {', '.join(f'{f.omega:.4f}' for f in b.folds)}")
     print(f"  folds NLvib : {', '.join(f'{w:.4f}' for w in nl_folds)} (AFT corners add zigzag pairs)")
+    print(f"  CPU time: ours {min(ours_cpu) * 1e3:.0f} ms, ratio {cpu_ratio:.0f}x")
     print(f"  speed-up vs the NLvib algorithm in numpy: {t_nl / t_ours:.0f}x; vs NLvib on Octave "
           f"(2.1-5.5 s on this machine, issue 9): {2.1 / t_ours:.0f}x-{5.5 / t_ours:.0f}x (goal >= 100x)")
 
