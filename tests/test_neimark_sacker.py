@@ -29,7 +29,7 @@ def planetary_ns():
 def test_monodromy_matches_the_variational_equation_integrated_by_scipy(model, omega):
     """The monodromy (period cut at the contact crossings, Magnus 4 per
     piece) against DOP853 at rtol 1e-12 along the same orbit: multipliers to
-    1e-8 at the default 512 pieces (the former per-sample contact held the
+    1e-8 at the default 256 pieces (the former per-sample contact held the
     Fa = 0.17 multiplier 2e-2 off at 512 samples)."""
     p = pg.hbm.solve(model, omega, H)
     ref = _variational_multipliers(model, np.asarray(p.z), H)

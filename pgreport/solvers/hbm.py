@@ -78,14 +78,18 @@ class CorrectorSettings:
         return c
 
 
+#: The C++ struct's in-class defaults: the one place of the stability defaults.
+_STABILITY_DEFAULTS = _core.StabilityOptions()
+
+
 @dataclass(frozen=True)
 class StabilitySettings:
     """Stability of each point (mirrors pg::StabilityOptions)."""
 
-    enabled: bool = True
-    method: str = "monodromy"  # or "hill" (Hill's method)
-    tolerance: float = 1e-6
-    monodromy_samples: int = 512
+    enabled: bool = _STABILITY_DEFAULTS.enabled
+    method: str = _STABILITY_DEFAULTS.method.name  # or "hill" (Hill's method)
+    tolerance: float = _STABILITY_DEFAULTS.tolerance
+    monodromy_samples: int = _STABILITY_DEFAULTS.monodromy_samples
 
     def __post_init__(self) -> None:
         _check(self.method in ("hill", "monodromy"), "method",

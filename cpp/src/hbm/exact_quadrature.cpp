@@ -20,6 +20,7 @@
 #include <cmath>
 #include <complex>
 
+#include "level_crossings.hpp"
 #include "pg/hbm/hbm.hpp"
 #include "pg/system/numerics.hpp"
 
@@ -28,30 +29,7 @@ namespace {
 
 using cd = std::complex<double>;
 
-// delta(phi) = sum_p c_p e^{i p phi}, p = -D..D, c_{-p} = conj(c_p).
-double evaluate(const Eigen::Ref<const Eigen::VectorXcd>& c, int degree, double phi) {
-  double v = c[degree].real();
-  const cd step = std::polar(1.0, phi);
-  cd w = step;
-  for (int p = 1; p <= degree; ++p, w *= step) v += 2.0 * (c[degree + p] * w).real();
-  return v;
-}
-
-// d delta / d phi.
-double slope(const Eigen::Ref<const Eigen::VectorXcd>& c, int degree, double phi) {
-  double v = 0.0;
-  const cd step = std::polar(1.0, phi);
-  cd w = step;
-  for (int p = 1; p <= degree; ++p, w *= step) v -= 2.0 * p * (c[degree + p] * w).imag();
-  return v;
-}
-
-// Root of delta - level in (a, b) (sign change given).
-double crossing(const Eigen::Ref<const Eigen::VectorXcd>& c, int degree, double level, double a,
-                double fa, double b, double fb) {
-  const auto f = [&](double x) { return evaluate(c, degree, x) - level; };
-  return illinois_root(f, a, fa, b, fb, 1e-15, 60);
-}
+using level_crossings::evaluate;
 
 // Real Galerkin coefficients [mean, cos r, sin r] of the integrals
 // t[r] = int f e^{-i r phi} over the period (mean 1 / 2 pi, others 1 / pi).
@@ -158,27 +136,16 @@ double HarmonicBalance::segment_value(const Eigen::Ref<const Eigen::VectorXcd>& 
   return evaluate(c, degree, 0.5 * (a + e));
 }
 
-// A dip of delta across `level` and back inside (a0, a1), where both
-// samples are on the same side: where the slope changes sign toward the
-// level, the extremum is located and, if it passes the level, the two
-// crossings on either side of it are added to cuts_.  Without them the
-// residual jumps by the dip's area when a sample first falls into it (8e-6
-// at Omega = 0.834 with tooth-count phasing: the corrector's 1e-9 is then
-// out of reach and the branch stops at the step floor).  One extremum per
-// interval: the default grid has at least 16 samples per period of delta's highest
-// harmonic.
-void HarmonicBalance::add_hidden_crossings(const Eigen::Ref<const Eigen::VectorXcd>& c, int degree,
-                                           double level, double a0, double v0, double a1, double v1) {
-  const double above = v0 >= level ? 1.0 : -1.0;  // side of both samples
-  const double s0 = slope(c, degree, a0), s1 = slope(c, degree, a1);
-  // Toward the level first, then back: slope sign -above at a0, +above at a1.
-  if (!(above * s0 < 0.0 && above * s1 > 0.0)) return;
-  const auto ds = [&](double x) { return slope(c, degree, x); };
-  const double m = illinois_root(ds, a0, s0, a1, s1, 1e-15, 60);
-  const double vm = evaluate(c, degree, m);
-  if ((vm >= level) == (v0 >= level)) return;  // the extremum stays on the samples' side
-  cuts_.push_back(crossing(c, degree, level, a0, v0 - level, m, vm - level));
-  cuts_.push_back(crossing(c, degree, level, m, vm - level, a1, v1 - level));
+void HarmonicBalance::deflection_polynomial(const Eigen::Ref<const Eigen::VectorXd>& modal, double eps, int j,
+                                            Eigen::Ref<Eigen::VectorXcd> c) const {
+  const int D = delta_degree_;
+  c = -eps * exc_poly_.col(j);
+  c[D] += modal[0];
+  for (int k = 1; k <= harmonics(); ++k) {
+    const cd ck(0.5 * modal[AftBasis::cos_index(k)], -0.5 * modal[AftBasis::sin_index(k)]);
+    c[D + k] += ck;
+    c[D - k] += std::conj(ck);
+  }
 }
 
 void HarmonicBalance::exact_forces(double omega, double eps, bool jacobian) {
@@ -188,35 +155,11 @@ void HarmonicBalance::exact_forces(double omega, double eps, bool jacobian) {
   for (int j = 0; j < elements_; ++j) {
     const double b = system_.half_gaps()[j];
     auto c = delta_poly_.col(j);
-    c = -eps * exc_poly_.col(j);
-    c[D] += modal_(0, j);
-    for (int k = 1; k <= H; ++k) {
-      const cd ck(0.5 * modal_(AftBasis::cos_index(k), j), -0.5 * modal_(AftBasis::sin_index(k), j));
-      c[D + k] += ck;
-      c[D - k] += std::conj(ck);
-    }
-    // Crossings of +-b on the sample grid, refined.  Between two samples
-    // delta moves away from the chord by at most h^2 max|delta''| / 8: only
-    // intervals whose samples are that close to a level can hide a dip
-    // across it and back (two crossings no sign change shows).
+    deflection_polynomial(modal_.col(j), eps, j, c);
+    // Crossings of +-b, the dips between samples included.
     cuts_.clear();
-    double curvature = 0.0;
-    for (int p = 1; p <= D; ++p) curvature += 2.0 * p * p * std::abs(c[D + p]);
-    const double h = two_pi / N;
-    const double reach = 0.125 * h * h * curvature;
     if (b > 0.0) {
-      for (int s = 0; s < N; ++s) {
-        const double v0 = delta_(s, j), v1 = delta_((s + 1) % N, j);
-        const double a0 = basis_.phase(s), a1 = a0 + two_pi / N;
-        for (double level : {b, -b}) {
-          // ">=" on both ends: a sample exactly at the level still counts once.
-          if ((v0 >= level) != (v1 >= level)) {
-            cuts_.push_back(crossing(c, D, level, a0, v0 - level, a1, v1 - level));
-          } else if (std::min(std::abs(v0 - level), std::abs(v1 - level)) < reach) {
-            add_hidden_crossings(c, D, level, a0, v0, a1, v1);
-          }
-        }
-      }
+      level_crossings::append(c, D, b, delta_.col(j), &cuts_);
       std::sort(cuts_.begin(), cuts_.end());
     }
     cd T[64];  // residual integrals, r = 0..H (H <= 63 checked in IsValid)

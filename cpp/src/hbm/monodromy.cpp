@@ -1,12 +1,12 @@
 // Monodromy matrices of the linearised equation about an HBM solution and
 // of the all-in-contact linear time-varying system.
 //
-// The period is cut at the uniform sample phases and, between them, at the
-// located crossings of +-b_j of every element's deflection, so that each
-// piece has one contact state; on a piece the smooth part (the stiffness
-// ripple k_j(theta)) is integrated by the fourth-order Magnus method with
-// two Gauss points (Iserles & Norsett 1999), exp(Omega) by a Taylor-Horner
-// series.  Holding the contact stiffness per uniform sample instead is
+// The period is cut at the located crossings of +-b_j of every element's
+// deflection (those of the exact quadrature, level_crossings.hpp), so that
+// each piece has one contact state, and, with stiffness ripple, at uniform
+// sample phases; on a piece the smooth part (the ripple k_j(theta)) is
+// integrated by the fourth-order Magnus method with two Gauss points
+// (Iserles & Norsett 1999), exp by Pade scaling and squaring.  Holding the contact stiffness per uniform sample instead is
 // first order in the sample step at every contact change: ~2e-2 in the
 // multiplier at 512 samples, enough to flag a period doubling on the wrong
 // side of a branch point.
@@ -17,6 +17,7 @@
 #include <Eigen/Dense>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "level_crossings.hpp"
 #include "pg/hbm/hbm.hpp"
 #include "pg/system/numerics.hpp"
 
@@ -108,70 +109,57 @@ bool constant_stiffness(const System& system) {
 
 Eigen::MatrixXd HarmonicBalance::monodromy(const Eigen::Ref<const Eigen::VectorXd>& z,
                                            int samples) const {
-  const int n = dofs_, m = elements_, H = harmonics(), nu = options_.subharmonic;
+  const int n = dofs_, m = elements_, nu = options_.subharmonic, D = delta_degree_;
   const double lambda = z[n * nc_];
   const double omega = omega_at(lambda), eps = scale_at(lambda);
   const Eigen::Map<const Eigen::MatrixXd> Q(z.data(), n, nc_);
-  const Eigen::MatrixXd modal = system_.directions().transpose() * Q;  // m x nc
-  Eigen::VectorXd basis(nc_);
-  // Deflection of element j at response phase ph (MODEL.md section 2).
-  auto deflection = [&](int j, double ph) {
-    basis[0] = 1.0;
-    for (int k = 1; k <= H; ++k) {
-      basis[AftBasis::cos_index(k)] = std::cos(k * ph);
-      basis[AftBasis::sin_index(k)] = std::sin(k * ph);
-    }
-    return modal.row(j).dot(basis) - eps * system_.element(j).excitation.value(nu * ph);
-  };
-  // Cuts: the sample phases and the crossings of +-b_j between them.
-  const double step = 2.0 * M_PI / samples;
-  const PhaseGrid& grid = phase_grid(samples);
-  const Eigen::MatrixXd d = modal * grid.synthesis - eps * grid.excitation;  // m x samples
-  // Without stiffness ripple A is constant on a contact state: consecutive
-  // pieces of one state merge into one, integrated exactly (exp of h A; the
-  // Magnus commutator vanishes), a few pieces a period instead of `samples`.
-  const bool merge = constant_stiffness(system_);
+  const Eigen::MatrixXd modal = Q.transpose() * system_.directions();  // nc x m
+  // The contact changes: the crossings of +-b_j that the exact quadrature
+  // of the residual finds, on the residual's own grid, dips between its
+  // samples included, so that the monodromy linearises about the contact
+  // segments the solution was computed with.
+  const PhaseGrid& grid = phase_grid(basis_.samples());
+  const Eigen::MatrixXd d = grid.synthesis.transpose() * modal - eps * grid.excitation.transpose();  // N x m
+  Eigen::MatrixXcd poly(2 * D + 1, m);
+  std::vector<double> cuts{0.0, 2.0 * M_PI};
+  for (int j = 0; j < m; ++j) {
+    deflection_polynomial(modal.col(j), eps, j, poly.col(j));
+    const double b = system_.element(j).half_gap;
+    if (b > 0.0) level_crossings::append(poly.col(j), D, b, d.col(j), &cuts);
+  }
+  // With stiffness ripple the Magnus step needs short pieces: the period is
+  // cut at `samples` uniform phases too.  Without, A is constant on a
+  // contact segment: one piece, integrated exactly (exp of h A; the Magnus
+  // commutator vanishes).
+  const bool ripple = !constant_stiffness(system_);
+  if (ripple) {
+    for (int s = 1; s < samples; ++s) cuts.push_back(2.0 * M_PI * s / samples);
+  }
+  std::sort(cuts.begin(), cuts.end());
   std::vector<Piece> pieces;
-  pieces.reserve(static_cast<size_t>(samples + 4 * m));
-  std::vector<double> cuts;
-  for (int s = 0; s < samples; ++s) {
-    cuts.assign(1, s * step);
+  pieces.reserve(cuts.size());
+  for (size_t k = 0; k + 1 < cuts.size(); ++k) {
+    if (!(cuts[k + 1] > cuts[k])) continue;
+    Piece pc;
+    pc.a = cuts[k];
+    pc.b = cuts[k + 1];
+    pc.chi.resize(m);
+    pc.damper.resize(m);
+    const double mid = 0.5 * (pc.a + pc.b);  // no crossing inside: the midpoint's state is the piece's
     for (int j = 0; j < m; ++j) {
-      const double b = system_.element(j).half_gap, d0 = d(j, s), d1 = d(j, (s + 1) % samples);
-      for (const double level : {b, -b}) {
-        const double f0 = d0 - level, f1 = d1 - level;
-        if (f0 * f1 >= 0.0) continue;
-        cuts.push_back(illinois_root([&](double ph) { return deflection(j, ph) - level; }, s * step, f0,
-                                     (s + 1) * step, f1, 1e-15 * step));
-      }
+      const Element& e = system_.element(j);
+      const double dm = level_crossings::evaluate(poly.col(j), D, mid);
+      pc.chi[j] = dead_zone_slope(dm, e.half_gap);
+      pc.damper[j] = damper_acts(e, dm) ? system_.switched_damping()[j] : 0.0;
     }
-    const bool cut = cuts.size() > 1;
-    std::sort(cuts.begin(), cuts.end());
-    cuts.push_back((s + 1) * step);
-    for (size_t k = 0; k + 1 < cuts.size(); ++k) {
-      if (!(cuts[k + 1] > cuts[k])) continue;
-      Piece pc;
-      pc.a = cuts[k];
-      pc.b = cuts[k + 1];
-      pc.chi.resize(m);
-      pc.damper.resize(m);
-      for (int j = 0; j < m; ++j) {
-        const Element& e = system_.element(j);
-        // Without a crossing inside, the state is that of the interval's
-        // ends (their mean lies on the same side of +-b).
-        const double dm = cut ? deflection(j, 0.5 * (pc.a + pc.b)) : 0.5 * (d(j, s) + d(j, (s + 1) % samples));
-        pc.chi[j] = dead_zone_slope(dm, e.half_gap);
-        pc.damper[j] = damper_acts(e, dm) ? system_.switched_damping()[j] : 0.0;
-      }
-      if (merge && !pieces.empty() && pieces.back().chi == pc.chi && pieces.back().damper == pc.damper) {
-        pieces.back().b = pc.b;
-        continue;
-      }
-      pieces.push_back(std::move(pc));
+    if (!ripple && !pieces.empty() && pieces.back().chi == pc.chi && pieces.back().damper == pc.damper) {
+      pieces.back().b = pc.b;
+      continue;
     }
+    pieces.push_back(std::move(pc));
   }
   return propagate(system_, 2.0 * M_PI * nu / omega, pieces,
-                   [&](int j, double ph) { return system_.element(j).stiffness.value(nu * ph); }, merge);
+                   [&](int j, double ph) { return system_.element(j).stiffness.value(nu * ph); }, !ripple);
 }
 
 Eigen::MatrixXd contact_monodromy(const System& system, double omega, int samples) {

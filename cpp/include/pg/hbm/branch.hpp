@@ -24,7 +24,12 @@ struct StabilityOptions {
   bool enabled = true;
   StabilityMethod method = StabilityMethod::kMonodromy;  // see hbm.py: Hill needs larger H
   double tolerance = 1e-6;     // unstable if max Re(exponent) > tolerance
-  int monodromy_samples = 512; // phases of the monodromy product
+  // Uniform pieces of the monodromy where the stiffness varies (cut at the
+  // contact crossings too; without stiffness ripple each contact segment is
+  // one exact piece).  Magnus 4: the planetary e = 2 branch's multipliers
+  // within 4.3e-7 of 2048 pieces at 256 (6.7e-6 at 128, 2.5e-8 at 512),
+  // i.e. exponents within ~1e-7 of the tolerance's 1e-6.
+  int monodromy_samples = 256;
 
   bool IsValid(std::string* error) const;
 };

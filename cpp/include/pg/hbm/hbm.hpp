@@ -128,10 +128,11 @@ class HarmonicBalance final : public ParametricResidual {
   //   M p'' + C(tau) p' + (K + sum_j k_j(theta) f_j'(delta_j(tau)) g_j g_j^T) p = 0
   // (C(tau) = C_persistent + sum_j c_j chi_j(tau) g_j g_j^T, with the
   // saltation matrix of a switched damper where its contact changes)
-  // about the solution z over one response period: the period cut at
-  // `samples` uniform phases and at the located crossings of +-b_j between
-  // them (one contact state per piece), each piece integrated by the
-  // fourth-order Magnus method (monodromy.cpp).
+  // about the solution z over one response period: the period cut at the
+  // crossings of +-b_j that the exact quadrature finds (one contact state
+  // per piece) and, where the stiffness varies, at `samples` uniform
+  // phases, each piece integrated by the fourth-order Magnus method
+  // (monodromy.cpp; exact without stiffness ripple).
   Eigen::MatrixXd monodromy(const Eigen::Ref<const Eigen::VectorXd>& z, int samples) const;
 
  private:
@@ -175,10 +176,13 @@ class HarmonicBalance final : public ParametricResidual {
   // mult_all_.row(j) += scale * A D_phi (+ extra), A nc x nc: the Galerkin
   // matrix of a damper times d/dphi of the deflection's coefficients.
   void add_damper_block(int j, const Eigen::MatrixXd& a, double scale, const Eigen::MatrixXd* extra);
+  // delta_j(phi) as the complex trigonometric polynomial c (degree
+  // delta_degree_) from its Fourier coefficients `modal` (nc) and the error
+  // scale eps.
+  void deflection_polynomial(const Eigen::Ref<const Eigen::VectorXd>& modal, double eps, int j,
+                             Eigen::Ref<Eigen::VectorXcd> c) const;
   double segment_value(const Eigen::Ref<const Eigen::VectorXcd>& c, int degree, int element, double a,
                        double e) const;
-  void add_hidden_crossings(const Eigen::Ref<const Eigen::VectorXcd>& c, int degree, double level, double a0,
-                            double v0, double a1, double v1);
 
   // r = G fcoef_^T - F(eps, omega): the nonlinear and external parts of the
   // Galerkin residual (the linear part is added by add_linear_part).
