@@ -213,33 +213,28 @@ PLANETARY_KIND_CASES = [
 ]
 
 
-#: Known: with the exact monodromy the gear baseline's fold at 0.46441 is a
-#: jump-up (its stable side has mu = 0.9945, scipy's variational equation
-#: agrees; the per-sample monodromy flagged that side unstable, so the fold
-#: was a "fold" and left out).  The integrator jumps there, but by 9.5 %
-#: (0.1025 -> 0.1122) onto a stable T-periodic orbit of a part of the
-#: solution set that this window's single run never visits (a second run
-#: from Omega = 0.50 finds it: 0.1118 at 0.465), so Fold.amplitude_after
-#: (1.1245, the upper branch) is not where the sweep lands.
-_KNOWN = {"gear baseline": "the jump lands on a branch piece the continuation does not visit (see _KNOWN)"}
-
-
+#: The gear baseline's fold at 0.46441 is a jump-up (its stable side has
+#: mu = 0.9945; scipy's variational equation agrees) onto a stable orbit of a
+#: part of the solution set that this window's run never visits (0.1122 at
+#: 0.465; a run from Omega = 0.50 finds it), so the branch's own target
+#: (1.1245, the upper branch) is not where the sweep lands: with_landings
+#: simulates the landing (0.1123), and the test compares the sweep with that.
 def _cases():
-    return [pytest.param(*c, id=c[0].replace(" ", "_"),
-                         marks=[pytest.mark.xfail(strict=True, reason=_KNOWN[c[0]])] if c[0] in _KNOWN else [])
-            for c in KIND_CASES + PLANETARY_KIND_CASES]
+    return [pytest.param(*c, id=c[0].replace(" ", "_")) for c in KIND_CASES + PLANETARY_KIND_CASES]
 
 
 @pytest.mark.parametrize("name, make, kw, window, step", _cases())
 def test_jumps_agree_with_integrator_sweeps(name, make, kw, window, step):
     """Every jump fold ("jump-up"/"jump-down") of the window is where an
     integrator sweep in the fold's direction, started on the stable branch
-    that ends there, jumps: within one sweep step (0.01), to the target's amplitude
-    (10 %) when the target is stable on the branch."""
+    that ends there, jumps: within one sweep step (0.01), in the fold's
+    direction, and onto the orbit of its simulated landing (the sweep's
+    landed orbit followed back to the landing's Omega: amplitude within
+    1e-3)."""
     from pgreport import integrate
 
     model = make(**kw)
-    b = pg.hbm.continuation(model, window, harmonics=7)
+    b = pg.hbm.with_landings(model, pg.hbm.continuation(model, window, harmonics=7))
     assert b.stop_reason == "range end"
     jumps = [f for f in b.folds if f.kind != "fold"]
     assert jumps, [(f.omega, f.kind) for f in b.folds]
@@ -256,15 +251,24 @@ def test_jumps_agree_with_integrator_sweeps(name, make, kw, window, step):
         a = s.amplitude[f.output]
         rel = np.abs(np.diff(a)) / np.maximum(a[:-1], 1e-12)
         j = int(np.argmax(rel))
-        assert rel[j] > 0.1, (name, f.omega, a)
+        # The jump: the largest step change, over 5 % (the baseline's is 9.3 %;
+        # away from the jump the steps change it by under 2 %).
+        assert rel[j] > 0.05, (name, f.omega, a)
         lo, hi = sorted((s.omega[j], s.omega[j + 1]))
         # Within the sweep's step: the jump's interval contains the fold or
         # ends less than one step from it (near a fold the basin of the
         # stable branch shrinks, so a finite step may leave one step early).
         assert lo - step - 1e-9 <= f.omega <= hi + step + 1e-9, (name, f.omega, s.omega[j], s.omega[j + 1])
-        if f.target_stable:
-            # The direction is known only when the landing solution is on the
-            # branch (else the sweep lands on an attractor the branch lacks).
+        # The simulated landing (started on the fold's orbit 1e-3 past it) and
+        # this sweep (started on the stable branch before it, 0.01 steps)
+        # are two runs: the direction and, on a periodic landing, the target.
+        assert f.landing is not None
+        if f.landing.periodic:
             assert (a[j + 1] > a[j]) == (f.kind == "jump-up"), (name, f.kind, a)
             if s.periodic[j + 1]:
-                assert a[j + 1] == pytest.approx(f.amplitude_after, rel=0.1), (name, f.omega)
+                # The orbit the sweep landed on, followed back to the landing's
+                # Omega (<= 2 sweep steps), is the simulated landing's.
+                back = integrate.steady_state(model, f.landing.omega, y0=s.points[j + 1].final_state,
+                                              rtol=1e-9, atol=1e-11, lyapunov=False)
+                assert back.periodic
+                assert back.amplitude[f.output] == pytest.approx(f.amplitude_after, rel=1e-3), (name, f.omega)

@@ -68,6 +68,9 @@ def _after_jump(branch: Any, fold: Any, names: list[str]) -> dict[str, float]:
     """Every output's amplitude where the motion lands after a jump: on the
     stable part of the branch at the fold's Omega whose fold-output
     amplitude is the one the fold reports (NaN where there is none)."""
+    landing = getattr(fold, "landing", None)
+    if landing is not None and landing.periodic:  # simulated (with_landings): where a sweep lands
+        return {n: float(landing.amplitudes.get(n, float("nan"))) for n in names}
     if not np.isfinite(fold.amplitude_after):
         return {n: float("nan") for n in names}
     ref = np.asarray(branch.amplitude[fold.output])
@@ -106,6 +109,10 @@ def _branch_data(branch: Any) -> dict[str, Any]:
             "located": np.array([f.located for f in folds], dtype=bool),
             "certified": np.array([f.certified for f in folds], dtype=bool),
             "target_stable": np.array([f.target_stable for f in folds], dtype=bool),
+            # The landing simulated by the integrator (with_landings): "" for
+            # a "fold" or a branch without it, else the motion found there.
+            "landing_motion": np.array([f.landing.motion if getattr(f, "landing", None) else "" for f in folds],
+                                       dtype=object),
             "amplitude_before": {n: np.array([f.amplitudes[n] for f in folds], dtype=float) for n in names},
             "amplitude_after": {n: np.array([a[n] for a in after], dtype=float) for n in names},
         },
@@ -151,6 +158,22 @@ def _hbm_branch(model: Model, settings: SolverSettings, progress: Progress | Non
     return hbm.continuation(model, omega_range=tuple(s.omega_range), harmonics=s.harmonics,
                             samples=s.samples or 0, force_model=s.method,
                             settings=continuation, progress=callback)
+
+
+def _with_landings(model: Model, branch: Any, failures: dict[str, str], timings: dict[str, float]) -> Any:
+    """The jump folds' landings simulated (hbm.with_landings; no Lyapunov
+    exponent: only the orbit is wanted).  A failure is recorded and the
+    branch's own targets stay."""
+    from ..solvers import hbm
+
+    t0 = time.perf_counter()
+    try:
+        return hbm.with_landings(model, branch, lyapunov=False)
+    except Exception as err:  # noqa: BLE001 - recorded with its reason, the study goes on
+        failures["landings"] = f"{type(err).__name__}: {err}"
+        return branch
+    finally:
+        timings["landings"] = time.perf_counter() - t0
 
 
 def _hbm_max_multiplier(model: Model, branch: Any, settings: SolverSettings, k: int) -> float:
@@ -328,6 +351,8 @@ def compute_case(task: CaseTask, progress: Progress | None = None) -> tuple[dict
     if settings.hbm.enabled:
         def _hbm() -> dict[str, Any]:
             branch = _hbm_branch(model, settings, progress)
+            if settings.hbm.method != "shooting":
+                branch = _with_landings(model, branch, failures, timings)
             out = _branch_data(branch)
             if settings.hbm.method != "shooting":  # a shooting branch's z is a state, not harmonics
                 out["state_amplitude"] = _state_amplitudes(model, branch)

@@ -18,7 +18,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field, fields
-from typing import Callable
+from typing import Any, Callable
 
 import numpy as np
 
@@ -36,15 +36,18 @@ __all__ = [
     "FoldCurve",
     "FoldCurves",
     "FoldSettings",
+    "Landing",
     "continuation",
     "continuation_in_excitation",
     "locate_neimark_sackers",
     "locate_period_doublings",
     "parametric_instability",
     "period_two_branch",
+    "simulate_landings",
     "solve",
     "state_amplitude",
     "track_folds",
+    "with_landings",
 ]
 
 ProgressCallback = Callable[[int, float, float], "bool | None"]
@@ -186,6 +189,9 @@ class Fold:
     parameter: float = 0.0  # lambda at the fold (Omega or the excitation scale)
     certified: bool = False  # confirmed by a refined re-run of its interval
     target_stable: bool = False  # the jump lands on a stable solution of this branch
+    # The HBM unknowns at the fold (what simulate_landings starts from).
+    z: np.ndarray | None = field(default=None, repr=False, compare=False)
+    landing: Any = None  # jump_landing.Landing once simulated (with_landings)
 
 
 @dataclass(frozen=True)
@@ -524,7 +530,7 @@ def _fold(model, f, after: int, sign: int, certified: bool, param: np.ndarray, a
                 output=output, amplitude_before=before, amplitude_after=float(after_amp),
                 amplitudes=dict(zip(model.output_names, np.asarray(f.amplitude).tolist())),
                 located=bool(f.converged), parameter=lam, certified=certified,
-                target_stable=ends_stable and not math.isnan(after_amp))
+                target_stable=ends_stable and not math.isnan(after_amp), z=np.asarray(f.z, dtype=float))
 
 
 @dataclass(frozen=True)
@@ -561,5 +567,6 @@ def parametric_instability(model, omega, khat, samples: int = 512) -> Parametric
 # Two-parameter continuation and period doubling build on the branches above;
 # they are part of the public pg.hbm API (issue 10).
 from .fold_curves import FoldCurve, FoldCurves, FoldSettings, track_folds  # noqa: E402
+from .jump_landing import Landing, simulate_landings, with_landings  # noqa: E402
 from .neimark_sacker import locate_neimark_sackers  # noqa: E402
 from .period_doubling import locate_period_doublings, period_two_branch  # noqa: E402

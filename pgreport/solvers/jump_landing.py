@@ -1,0 +1,90 @@
+"""Where a jump lands, by simulation (issue 9, item 3).
+
+A fold's ``amplitude_after`` is read off the continued branch: the stable
+solution of the branch at the fold's frequency.  A slow sweep can land on an
+attractor the branch does not hold (an isola, another piece of the solution
+set), and the branch cannot tell.  Here the integrator is started on the
+fold's own orbit just past the fold, where that orbit no longer exists, and
+runs to its steady state: the landing a sweep would see.
+
+    b = pg.hbm.continuation(pg.GearPairModel(zeta=0.05, Fm=0.1, Fa=0.08), (0.38, 0.7))
+    for fold, landing in zip(b.folds, pg.hbm.simulate_landings(model, b)):
+        ...
+    b = pg.hbm.with_landings(model, b)  # the folds' targets and kinds from the simulation
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from typing import Any
+
+from . import integrate
+from .shooting import guess_from_hbm
+
+#: Past the fold by this fraction of its frequency: far enough that the
+#: fold's orbit has gone (the slow passage near a saddle-node lasts ~
+#: 1 / sqrt(offset) periods), close enough to land where a sweep step would.
+OFFSET = 1e-3
+#: The branch's predicted landing agrees when within this relative amplitude.
+AGREEMENT = 0.05
+
+
+@dataclass(frozen=True)
+class Landing:
+    """The simulated landing of one jump fold."""
+
+    omega: float                  # where the integrator ran (just past the fold)
+    periodic: bool                # the motion settled on a T-periodic orbit (or P T)
+    motion: str                   # "periodic", "quasi_periodic", "chaotic" (integrate.SteadyState.motion)
+    amplitudes: dict[str, float]  # every output's fundamental amplitude there
+    # The branch's own target (Fold.amplitude_after) is where the motion
+    # lands, within AGREEMENT; False also when the branch holds no target.
+    on_branch: bool
+    message: str = ""             # why the simulation failed, if it did
+
+
+def simulate_landings(model: Any, branch: Any, *, offset: float = OFFSET, rtol: float = 1e-9,
+                      atol: float = 1e-11, **steady_state_options: Any) -> list[Landing | None]:
+    """One entry per fold of ``branch`` (None for kind "fold": no sweep sees
+    it): the steady state of the integrator at Omega_fold (1 +- offset), past
+    the fold in its sweep direction, started from the fold's orbit."""
+    out: list[Landing | None] = []
+    for fold in branch.folds:
+        if fold.kind == "fold" or fold.z is None:
+            out.append(None)
+            continue
+        sign = 1.0 if fold.sweep == "up" else -1.0
+        omega = fold.omega * (1.0 + sign * offset)
+        s = integrate.steady_state(model, omega, y0=guess_from_hbm(model, fold.z), rtol=rtol, atol=atol,
+                                   **steady_state_options)
+        amplitude = {k: float(v) for k, v in s.amplitude.items()}
+        landed = amplitude.get(fold.output, math.nan)
+        target = fold.amplitude_after
+        on_branch = bool(s.periodic and math.isfinite(target)
+                         and abs(landed - target) <= AGREEMENT * max(abs(target), 1e-12))
+        out.append(Landing(omega=omega, periodic=bool(s.periodic), motion=str(s.motion), amplitudes=amplitude,
+                           on_branch=on_branch, message="" if s.status != "failed" else s.message))
+    return out
+
+
+def with_landings(model: Any, branch: Any, **options: Any) -> Any:
+    """``branch`` with each jump fold's ``landing`` simulated and, where the
+    motion settled on a periodic orbit, the fold's target and kind taken
+    from it: ``amplitude_after`` is the landed amplitude, ``target_stable``
+    True (a periodic attractor), ``kind`` "jump-up" or "jump-down"
+    by the landed amplitude against the fold's (the branch alone can only
+    guess the direction where it holds no stable target).  Whether the
+    branch itself holds that orbit is ``landing.on_branch``."""
+    folds = []
+    for fold, landing in zip(branch.folds, simulate_landings(model, branch, **options)):
+        if landing is None:
+            folds.append(fold)
+            continue
+        change: dict[str, Any] = {"landing": landing}
+        landed = landing.amplitudes.get(fold.output, math.nan)
+        if landing.periodic and math.isfinite(landed):
+            change.update(amplitude_after=landed, target_stable=True,
+                          kind="jump-up" if landed > fold.amplitude_before else "jump-down")
+        folds.append(dataclasses.replace(fold, **change))
+    return dataclasses.replace(branch, folds=folds)
