@@ -163,11 +163,14 @@ def planetary_benchmark() -> None:
     from bench_hbm import branch_benchmark, integrator_sweep
 
     model = pg.PlanetaryModel()
-    b = branch_benchmark(model)
+    b, cpu = branch_benchmark(model)
     print(f"  diagnostics: {b.diagnostics}")
-    sweep, periodic = integrator_sweep(model, len(b))
-    print(f"integrator sweep ({len(b)} points, {periodic:.0%} T-periodic): {sweep:.1f} s; "
-          f"HBM branch vs integrator sweep: {sweep / b.timings['wall']:.0f}x (goal >= 100x)")
+    for lyapunov, what in ((True, "as studies run it: Lyapunov exponent where the motion does not settle"),
+                           (False, "steady states only: lyapunov=False")):
+        wall, sweep_cpu, periodic = integrator_sweep(model, len(b), lyapunov=lyapunov)
+        print(f"integrator sweep, {what} ({len(b)} points, {periodic:.0%} T-periodic): {wall:.1f} s wall, "
+              f"{sweep_cpu:.1f} s CPU; HBM branch vs sweep: {wall / b.timings['wall']:.0f}x wall, "
+              f"{sweep_cpu / cpu:.0f}x CPU (goal >= 100x)")
 
 
 def main() -> None:

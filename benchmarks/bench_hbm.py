@@ -24,26 +24,29 @@ from pgreport import _bench, _core
 
 def branch_benchmark(model, H: int = 7, omega_range=(2.0, 0.2)):
     """Swept from 2.0 down: started at 0.2 (a homotopy start on an unstable,
-    non-smooth part) the branch turns back and leaves through 0.2."""
+    non-smooth part) the branch turns back and leaves through 0.2.  Returns
+    the branch and its CPU time (on a loaded machine the steadier clock)."""
+    c0 = time.process_time()
     b = pg.hbm.continuation(model, omega_range, harmonics=H)
+    cpu = time.process_time() - c0
     c, t = b.counters, b.timings
     print(f"planetary e=2 defaults, Omega {omega_range[0]}..{omega_range[1]}, H={H}, N={b.samples}:")
-    print(f"  wall {t['wall']:.2f} s (continuation {t['continuation']:.2f} s, corrector {t['corrector']:.2f} s, "
-          f"stability {t['stability']:.2f} s, outputs {t['outputs']:.2f} s)")
+    print(f"  wall {t['wall']:.2f} s, CPU {cpu:.2f} s (continuation {t['continuation']:.2f} s, corrector "
+          f"{t['corrector']:.2f} s, stability {t['stability']:.2f} s, outputs {t['outputs']:.2f} s)")
     print(f"  points {c['points']}, rejected steps {c['rejected_steps']}, corrector solves {c['corrector_solves']}, "
           f"Newton iterations {c['corrector_iterations']}, Jacobians {c['jacobian_evaluations']}")
     print(f"  stop: {b.stop_reason} ({b.message}); folds {len(b.folds)}; stable fraction {b.stable.mean():.3f}")
-    return b
+    return b, cpu
 
 
-def integrator_sweep(model, points: int, omega_range=(0.2, 2.0)):
-    """Wall time of a brute-force integrator sweep with ``points`` steady states."""
+def integrator_sweep(model, points: int, omega_range=(0.2, 2.0), lyapunov: bool = True):
+    """(wall, CPU, T-periodic fraction) of a brute-force integrator sweep
+    with ``points`` steady states; ``lyapunov``: the exponent of every
+    motion that does not settle (the sweep's default, as studies run it)."""
     grid = np.linspace(min(omega_range), max(omega_range), points)
-    t0 = time.perf_counter()
-    sweep = pg.integrate.sweep(model, grid, direction="down", rtol=1e-8, atol=1e-10)
-    wall = time.perf_counter() - t0
-    periodic = float(np.mean(sweep.periodic))
-    return wall, periodic
+    t0, c0 = time.perf_counter(), time.process_time()
+    sweep = pg.integrate.sweep(model, grid, direction="down", rtol=1e-8, atol=1e-10, lyapunov=lyapunov)
+    return time.perf_counter() - t0, time.process_time() - c0, float(np.mean(sweep.periodic))
 
 
 def kernel_ratio(model, b, H: int = 7):
@@ -91,11 +94,8 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true", help="skip the scaling table")
     args = ap.parse_args()
     model = pg.PlanetaryModel()
-    b = branch_benchmark(model)
-    sweep, periodic = integrator_sweep(model, len(b))
-    print(f"integrator sweep (ours, DOP853 rtol 1e-8, {len(b)} points, {periodic:.0%} T-periodic): {sweep:.1f} s "
-          f"({sweep / len(b) * 1e3:.0f} ms per point); HBM speed-up {sweep / b.timings['wall']:.0f}x "
-          f"(target >= 100x)")
+    # The branch against the integrator sweep: bench_continuation.py.
+    b, _ = branch_benchmark(model)
     kernel_ratio(model, b)
     a = pg.hbm.continuation(model, (2.0, 0.2), harmonics=7, force_model="aft")
     print(f"same branch with the AFT (N={a.samples}): wall {a.timings['wall']:.2f} s, points {len(a)}, "

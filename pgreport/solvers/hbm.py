@@ -58,13 +58,17 @@ def _check(condition: bool, name: str, message: str) -> None:
         raise ValueError(f"{name}: {message}")
 
 
+#: The C++ struct's in-class defaults: the one place of the corrector's defaults.
+_CORRECTOR_DEFAULTS = _core.CorrectorOptions()
+
+
 @dataclass(frozen=True)
 class CorrectorSettings:
     """Ceres corrector (mirrors pg::CorrectorOptions)."""
 
-    max_iterations: int = 25
-    residual_tolerance: float = 1e-9
-    dense_solver: str = "normal_cholesky"  # or "qr"
+    max_iterations: int = _CORRECTOR_DEFAULTS.max_iterations
+    residual_tolerance: float = _CORRECTOR_DEFAULTS.residual_tolerance
+    dense_solver: str = _CORRECTOR_DEFAULTS.dense_solver.name  # "normal_cholesky" or "qr"
 
     def __post_init__(self) -> None:
         _check(self.max_iterations >= 1, "max_iterations", "must be >= 1")

@@ -42,6 +42,33 @@ int moved(const std::vector<ContinuationFold>& x, const std::vector<Continuation
   return m;
 }
 
+// The re-run ends at its last point before the plane and is spliced to
+// points[b]: the folds of that last gap follow from the sign of t_lambda at
+// its two ends, not from where the re-run's plane-crossing step put them.
+// An odd fold there (t_lambda changes sign) is the one that step located
+// past the plane, else it is located on the gap; without a sign change a
+// fold past the plane is the next interval's.  (Two of the 95 folds of the
+// planetary khat rp1 = 0.4 battery case at H = 15 sat within 1e-5 of
+// points[b]: the re-run crossed the plane just before them, neither it nor
+// the next interval held them, and the splice lost them.)
+void close_at_plane(Tracer& tr, const ContinuationResult& out, int a, int b, Piece* piece) {
+  const int n = tr.n();
+  // The gap's start: the re-run's last point, or points[a] if it has none.
+  const Eigen::VectorXd& zl = piece->points.empty() ? out.points[a] : piece->points.back();
+  const Eigen::VectorXd& tl = piece->points.empty() ? out.tangents[a] : piece->tangents.back();
+  const bool turns = (tl[n] > 0.0) != (out.tangents[b][n] > 0.0);
+  if (turns) {
+    const int last = static_cast<int>(piece->points.size()) - 1;  // -1: between points[a] and points[b]
+    if (!piece->folds_past_plane.empty()) {
+      piece->folds.push_back(std::move(piece->folds_past_plane.back()));
+    } else if (piece->folds.empty() || piece->folds.back().after_point != last) {
+      piece->folds.push_back(tr.locate_fold(zl, tl, out.points[b], out.tangents[b], tr.distance(zl, out.points[b])));
+    }
+    piece->folds.back().after_point = last;
+  }
+  piece->folds_past_plane.clear();
+}
+
 // Re-trace points[a] -> plane of points[b] with the step `ds`.  Returns
 // false if the re-run did not reach the plane (or the range end at b).
 bool retrace(Tracer& tr, const ContinuationResult& out, int a, int b, double ds, Piece* piece) {
@@ -55,6 +82,7 @@ bool retrace(Tracer& tr, const ContinuationResult& out, int a, int b, double ds,
   lim.end_tangent = &out.tangents[b];
   lim.extra_flags = kRefined;
   *piece = trace(tr, out.points[a], out.tangents[a], lim, 0, nullptr);
+  if (piece->reached_plane) close_at_plane(tr, out, a, b, piece);
   const bool last = b + 1 == static_cast<int>(out.points.size());
   if (!piece->reached_plane && last && piece->stop == StopReason::kRangeEnd && !piece->points.empty()) {
     // The range end is the end point of the run: keep out.points[b].

@@ -255,9 +255,10 @@ Piece trace(Tracer& tr, Eigen::VectorXd z, Eigen::VectorXd t, const TraceLimits&
         (zc - *lim.end_point).dot(tr.weights().cwiseProduct(*lim.end_tangent)) >= 0.0 &&
         tr.distance(zc, *lim.end_point) <= 2.0 * ds) {
       piece.reached_plane = true;
-      // A fold beyond the plane belongs to the next interval.
+      // A fold beyond the plane may belong to the next interval.
       if (!piece.folds.empty() && piece.folds.back().after_point == static_cast<int>(piece.points.size()) - 1 &&
           (piece.folds.back().z - *lim.end_point).dot(tr.weights().cwiseProduct(*lim.end_tangent)) >= 0.0) {
+        piece.folds_past_plane.push_back(std::move(piece.folds.back()));
         piece.folds.pop_back();
       }
       break;

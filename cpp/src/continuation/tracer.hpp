@@ -71,6 +71,10 @@ struct Piece {
   StopReason stop = StopReason::kRangeEnd;
   std::string message;
   bool reached_plane = false;  // stopped by the end plane (certification runs)
+  // A fold located on the step that crossed the end plane, its point past
+  // the plane: the next interval's, unless that interval does not hold it
+  // (certify.cpp decides; after_point as for `folds`).
+  std::vector<ContinuationFold> folds_past_plane;
 };
 
 struct TraceLimits {
