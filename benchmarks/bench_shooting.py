@@ -44,6 +44,18 @@ def _best(fn, repeats=3):
     return best, out
 
 
+def _best_cpu(fn, repeats=3):
+    """Best wall and best CPU time (process_time: what a loaded machine's
+    other jobs do not inflate) over the repeats."""
+    wall, cpu, out = math.inf, math.inf, None
+    for _ in range(repeats):
+        t0, c0 = time.perf_counter(), time.process_time()
+        out = fn()
+        wall = min(wall, time.perf_counter() - t0)
+        cpu = min(cpu, time.process_time() - c0)
+    return wall, cpu, out
+
+
 def _err(a, ref, names):
     scale = max(abs(ref[n]) for n in names)
     return max(abs(a[n] - ref[n]) for n in names) / scale
@@ -191,8 +203,8 @@ def sweep_vs_numba(points: int, rtol: float, max_periods: int) -> None:
 
     p = np.array([g.zeta, g.Fm, g.Fa, g.b, g.khat])
     y0 = np.array([g.Fm + g.b, 0.0])  # the static state
-    t_ours, sweeps = _best(ours, 2)
-    t_auto, auto = _best(lambda: ours("auto"), 2)
+    t_ours, c_ours, sweeps = _best_cpu(ours, 2)
+    t_auto, c_auto, auto = _best_cpu(lambda: ours("auto"), 2)
     # The numba loop runs exactly our transient length at every point
     # (transient + sampled periods of the periodic ones), so both integrate
     # the same motion over the same time.
@@ -213,20 +225,22 @@ def sweep_vs_numba(points: int, rtol: float, max_periods: int) -> None:
 
     theirs(rtol)  # JIT compile outside the timing
     e_ours, e_auto = error([s.amplitude["x"] for s in sweeps]), error([s.amplitude["x"] for s in auto])
-    print(f"  ours (DOP853, kinks located): transient {t_ours:6.2f} s (error {e_ours:.1e}), "
-          f"auto {t_auto:6.2f} s (error {e_auto:.1e}); "
+    print(f"  ours (DOP853, kinks located): transient {t_ours:6.2f} s wall / {c_ours:6.2f} s CPU "
+          f"(error {e_ours:.1e}), auto {t_auto:6.2f} s / {c_auto:6.2f} s CPU (error {e_auto:.1e}); "
           f"{int(sum(lengths[0]) + sum(lengths[1]))} transient periods")
     equal = None
     for tol in (rtol, rtol / 10, rtol / 100, rtol / 1000):
-        t_nb, amps = _best(lambda: theirs(tol), 1)
+        t_nb, c_nb, amps = _best_cpu(lambda: theirs(tol), 1)
         e_nb = error(amps)
-        print(f"  numba RK45 rtol {tol:7.0e}: {t_nb:6.2f} s, error {e_nb:.1e}   "
-              f"ratio vs ours transient {t_nb / t_ours:5.1f}x, vs ours auto {t_nb / t_auto:5.1f}x")
+        print(f"  numba RK45 rtol {tol:7.0e}: {t_nb:6.2f} s wall / {c_nb:6.2f} s CPU, error {e_nb:.1e}   "
+              f"ratio vs ours transient {t_nb / t_ours:5.1f}x (CPU {c_nb / c_ours:5.1f}x), "
+              f"vs ours auto {t_nb / t_auto:5.1f}x (CPU {c_nb / c_auto:5.1f}x)")
         if equal is None and e_nb <= max(e_ours, e_auto):
-            equal = (tol, t_nb)
+            equal = (tol, t_nb, c_nb)
     if equal:
-        print(f"  at equal accuracy (numba rtol {equal[0]:g}): ours transient {equal[1] / t_ours:.1f}x, "
-              f"ours auto {equal[1] / t_auto:.1f}x faster")
+        print(f"  at equal accuracy (numba rtol {equal[0]:g}): ours transient {equal[1] / t_ours:.1f}x "
+              f"(CPU {equal[2] / c_ours:.1f}x), ours auto {equal[1] / t_auto:.1f}x "
+              f"(CPU {equal[2] / c_auto:.1f}x) faster")
     else:
         print("  numba did not reach our accuracy in the rtol range tried")
 
@@ -236,9 +250,13 @@ def main() -> None:
     ap.add_argument("--rtol", type=float, default=1e-9)
     ap.add_argument("--points", type=int, default=200)
     ap.add_argument("--max-periods", type=int, default=1000)
+    ap.add_argument("--only", choices=("points", "sweep"), default=None,
+                    help="run one of the two sections (default: both)")
     args = ap.parse_args()
-    periodic_points(args.rtol)
-    sweep_vs_numba(args.points, args.rtol, args.max_periods)
+    if args.only != "sweep":
+        periodic_points(args.rtol)
+    if args.only != "points":
+        sweep_vs_numba(args.points, args.rtol, args.max_periods)
 
 
 if __name__ == "__main__":

@@ -1,6 +1,7 @@
 #include "pg/integrator/integrator.hpp"
 
 #include "pg/system/numerics.hpp"
+#include "pg/system/small_products.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -66,6 +67,7 @@ RkIntegrator::RkIntegrator(OdeProblem& problem, const StepperOptions& options)
   scale_.setZero(n_);
   err_.setZero(n_);
   y_old_.setZero(n_);
+  y_switch_.setZero(n_);
   k_.setZero(n_, tab_.total_stages());
   dense_.setZero(n_, tab_.interpolator_power);
   const int m = problem.num_switches();
@@ -110,16 +112,22 @@ double RkIntegrator::initial_step(double t_end) {
   return std::min({100 * h0, h1, interval});
 }
 
+// out = base + h (K.leftCols(cols) w): a stage state or the new solution.
+// As Eigen's `out = base; out.noalias() += h * (K w)`: the product is summed
+// first, then scaled and added (the bits of the expression it replaces).
+void RkIntegrator::combine(const Eigen::VectorXd& base, const double* w, int cols, double h,
+                           Eigen::VectorXd& out) const {
+  const double* k = k_.data();
+  for (int r = 0; r < n_; ++r) out[r] = base[r] + row_times(k, r, cols, n_, w) * h;
+}
+
 double RkIntegrator::try_step(double h) {
   const int s = tab_.stages;
   for (int i = 1; i < s; ++i) {
-    // Scaled products are evaluated by gemv without temporaries.
-    y_tmp_ = y_;
-    y_tmp_.noalias() += h * (k_.leftCols(i) * tab_.a.row(i).head(i).transpose());
+    combine(y_, tab_.a_rows.row(i).data(), i, h, y_tmp_);
     problem_.rhs(t_ + tab_.c[i] * h, y_tmp_, k_.col(i));
   }
-  y_new_ = y_;
-  y_new_.noalias() += h * (k_.leftCols(s) * tab_.b);
+  combine(y_, tab_.b.data(), s, h, y_new_);
   problem_.rhs(t_ + h, y_new_, k_.col(s));
   counters_.rhs_evaluations += s;
   return error_norm(h);
@@ -129,13 +137,13 @@ double RkIntegrator::error_norm(double h) {
   const int s1 = tab_.stages + 1;
   scale_.array() =
       options_.atol + options_.rtol * y_.array().abs().max(y_new_.array().abs());
-  err_.noalias() = k_.leftCols(s1) * tab_.e;
+  set_product(k_.data(), n_, s1, n_, tab_.e.data(), err_.data());
   const double e5n = (err_.array() / scale_.array()).square().sum();
   if (tab_.error_kind == RkErrorEstimate::kEmbedded) {
     return std::abs(h) * std::sqrt(e5n / n_);
   }
   // DOP853: err = |h| |e5|^2 / sqrt(n (|e5|^2 + 0.01 |e3|^2)) (SciPy DOP853).
-  err_.noalias() = k_.leftCols(s1) * tab_.e3;
+  set_product(k_.data(), n_, s1, n_, tab_.e3.data(), err_.data());
   const double e3n = (err_.array() / scale_.array()).square().sum();
   if (e5n == 0.0 && e3n == 0.0) return 0.0;
   return std::abs(h) * e5n / std::sqrt((e5n + 0.01 * e3n) * n_);
@@ -150,15 +158,19 @@ void RkIntegrator::build_dense() {
   } else {
     for (int i = 0; i < tab_.extra_stages(); ++i) {
       const int col = s + 1 + i;
-      y_tmp_ = y_old_;
-      y_tmp_.noalias() += (h * k_.leftCols(col)) * tab_.a_extra.row(i).head(col).transpose();
+      combine(y_old_, tab_.a_extra_rows.row(i).data(), col, h, y_tmp_);
       problem_.rhs(t_old_ + tab_.c_extra[i] * h, y_tmp_, k_.col(col));
     }
     counters_.rhs_evaluations += tab_.extra_stages();
     // y_new_ holds the end of the (untruncated) step.
-    dense_.col(0) = y_new_ - y_old_;
-    dense_.col(1) = h * k_.col(0) - dense_.col(0);
-    dense_.col(2) = 2.0 * dense_.col(0) - h * (k_.col(s) + k_.col(0));
+    for (int r = 0; r < n_; ++r) {
+      const double d0 = y_new_[r] - y_old_[r];
+      dense_(r, 0) = d0;
+      dense_(r, 1) = h * k_(r, 0) - d0;
+      dense_(r, 2) = 2.0 * d0 - h * (k_(r, s) + k_(r, 0));
+    }
+    // Eigen's GEMM kept here (once per interpolated step): a plain loop
+    // sums in another order than its kernel for two rows.
     dense_.rightCols(tab_.interpolator_power - 3).noalias() =
         h * k_ * tab_.d.transpose();
   }
@@ -169,20 +181,27 @@ void RkIntegrator::interpolate(double t, Eigen::Ref<Eigen::VectorXd> out) {
   build_dense();
   const double x = (t - t_old_) / h_step_;
   const int p = tab_.interpolator_power;
+  const double* y0 = y_old_.data();
   if (tab_.dense_kind == RkDenseOutput::kPolynomial) {
     // y_old + h sum_j Q_j x^(j+1), Horner.
-    out = dense_.col(p - 1);
-    for (int j = p - 2; j >= 0; --j) out = out * x + dense_.col(j);
-    out = y_old_ + (h_step_ * x) * out;
+    const double hx = h_step_ * x;
+    for (int r = 0; r < n_; ++r) {
+      double v = dense_(r, p - 1);
+      for (int j = p - 2; j >= 0; --j) v = v * x + dense_(r, j);
+      out[r] = y0[r] + hx * v;
+    }
     return;
   }
   // Hairer's nested form: alternate factors x and (1 - x) from the top.
-  out.setZero();
-  for (int i = 0; i < p; ++i) {
-    out += dense_.col(p - 1 - i);
-    out *= (i % 2 == 0) ? x : (1.0 - x);
+  const double x1 = 1.0 - x;
+  for (int r = 0; r < n_; ++r) {
+    double v = 0.0;
+    for (int i = 0; i < p; ++i) {
+      v += dense_(r, p - 1 - i);
+      v *= (i % 2 == 0) ? x : x1;
+    }
+    out[r] = v + y0[r];
   }
-  out += y_old_;
 }
 
 // Root of switching function k on the current step's interpolant, returned
@@ -252,8 +271,11 @@ void RkIntegrator::accept_with_switches(double t_new,
                                         const Observer& observer) {
   ++counters_.steps;
   double t_switch = t_new;
-  std::vector<double> roots;
-  std::vector<int> candidates;
+  // Members, reused: no allocation per step.
+  std::vector<double>& roots = roots_;
+  std::vector<int>& candidates = candidates_;
+  roots.clear();
+  candidates.clear();
   if (g_new_.size() > 0) {
     problem_.switch_values(t_new, y_new_, g_new_);
     if (has_rates_) problem_.switch_rates(t_new, y_new_, rate_new_);
@@ -283,18 +305,18 @@ void RkIntegrator::accept_with_switches(double t_new,
   }
   // Several meshes may cross together (in-phase planets): switch all whose
   // root lies within the bracket tolerance of the first one.
-  std::vector<int> crossed;
+  std::vector<int>& crossed = crossed_;
+  crossed.clear();
   const double tol = 8.0 * kEps * std::max(1.0, std::abs(t_new));
   for (std::size_t i = 0; i < candidates.size(); ++i) {
     if (roots[i] <= t_switch + tol) crossed.push_back(candidates[i]);
   }
-  Eigen::VectorXd y_switch(n_);
-  interpolate(t_switch, y_switch);
+  interpolate(t_switch, y_switch_);
   if (observer) observer(*this, t_old_, t_switch);
-  problem_.on_switch(t_switch, y_switch, crossed);
+  problem_.on_switch(t_switch, y_switch_, crossed);
   ++counters_.switches;
   // Restart: the field changed, so the first stage is evaluated afresh.
-  reset(t_switch, y_switch, h_);
+  reset(t_switch, y_switch_, h_);
 }
 
 IntegrationStatus RkIntegrator::advance(double t_end,

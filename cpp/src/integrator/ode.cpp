@@ -4,6 +4,8 @@
 #include <chrono>
 #include <stdexcept>
 
+#include "pg/system/small_products.hpp"
+
 namespace pg {
 
 void ContactEvents::resize(int m) {
@@ -97,7 +99,7 @@ void SystemOde::apply_saltation(int j, double delta_c, Eigen::Ref<Eigen::VectorX
 void SystemOde::deflections(double t, const Eigen::Ref<const Eigen::VectorXd>& y,
                             Eigen::Ref<Eigen::VectorXd> out) {
   ws_.basis.set_phase(omega_ * t);
-  out.noalias() = g_t_ * y.head(n_);
+  set_product(g_t_, y.data(), out.data());
   for (int j = 0; j < m_; ++j) {
     out[j] -= system_.element(j).excitation.value(ws_.basis);
   }
@@ -123,9 +125,10 @@ void SystemOde::switch_values(double t,
 
 bool SystemOde::switch_rates(double t, const Eigen::Ref<const Eigen::VectorXd>& y,
                              Eigen::Ref<Eigen::VectorXd> rates) {
-  const double theta = omega_ * t;
+  // The basis is usually at this phase already (switch_values just ran).
+  ws_.basis.set_phase(omega_ * t);
   for (int j = 0; j < m_; ++j) {
-    const double rho = g_t_.row(j).dot(y.segment(n_, n_)) - omega_ * system_.element(j).excitation.derivative(theta);
+    const double rho = g_t_.row(j).dot(y.segment(n_, n_)) - omega_ * system_.element(j).excitation.derivative(ws_.basis);
     const double b = gaps_[j];
     double upper = 0.0, lower = 0.0;  // inactive boundaries do not move
     if (b > 0.0) {

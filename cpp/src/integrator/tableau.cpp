@@ -33,6 +33,7 @@ RkTableau make_dp54() {
   t.e = vec(kDp5E);
   t.p = mat(kDp5P, kDp5Stages + 1, kDp5DensePower);
   t.interpolator_power = kDp5DensePower;
+  t.a_rows = t.a;
   return t;
 }
 
@@ -53,6 +54,8 @@ RkTableau make_dop853() {
   t.a_extra = mat(kDop853AExtra, 3, kDop853StagesExtended);
   t.d = mat(kDop853D, kDop853InterpolatorPower - 3, kDop853StagesExtended);
   t.interpolator_power = kDop853InterpolatorPower;
+  t.a_rows = t.a;
+  t.a_extra_rows = t.a_extra;
   return t;
 }
 

@@ -10,7 +10,7 @@ PhaseBasis::PhaseBasis(int harmonics)
     : cos_(Eigen::VectorXd::Zero(harmonics)),
       sin_(Eigen::VectorXd::Zero(harmonics)) {}
 
-void PhaseBasis::set_phase(double theta) {
+void PhaseBasis::fill(double theta) {
   if (cos_.size() == 0) return;
   const double c1 = std::cos(theta);
   const double s1 = std::sin(theta);
@@ -58,21 +58,6 @@ double FourierSeries::derivative(double theta) const {
   for (int h = 1; h <= harmonics(); ++h) {
     d += h * (sin_coeffs[h - 1] * std::cos(h * theta) -
               cos_coeffs[h - 1] * std::sin(h * theta));
-  }
-  return d;
-}
-
-double FourierSeries::value(const PhaseBasis& basis) const {
-  const int H = harmonics();
-  return mean + cos_coeffs.dot(basis.cos_h().head(H)) +
-         sin_coeffs.dot(basis.sin_h().head(H));
-}
-
-double FourierSeries::derivative(const PhaseBasis& basis) const {
-  double d = 0.0;
-  for (int h = 1; h <= harmonics(); ++h) {
-    d += h * (sin_coeffs[h - 1] * basis.cos_h()[h - 1] -
-              cos_coeffs[h - 1] * basis.sin_h()[h - 1]);
   }
   return d;
 }

@@ -1,6 +1,7 @@
 #include "pg/system/system.hpp"
 
 #include "pg/system/numerics.hpp"
+#include "pg/system/small_products.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -107,8 +108,8 @@ void System::evaluate_elements(const Eigen::Ref<const Eigen::VectorXd>& q,
                                SystemWorkspace& ws,
                                const Eigen::VectorXi* pieces) const {
   ws.basis.set_phase(theta);
-  ws.deflection.noalias() = directions_.transpose() * q;
-  ws.deflection_rate.noalias() = directions_.transpose() * qdot;
+  set_transposed_product(directions_, q.data(), ws.deflection.data());
+  set_transposed_product(directions_, qdot.data(), ws.deflection_rate.data());
   for (int j = 0; j < num_elements(); ++j) {
     const Element& e = def_.elements[j];
     ws.deflection[j] -= e.excitation.value(ws.basis);
@@ -134,9 +135,9 @@ void System::restoring_force(const Eigen::Ref<const Eigen::VectorXd>& q,
                              Eigen::Ref<Eigen::VectorXd> out,
                              const Eigen::VectorXi* pieces) const {
   evaluate_elements(q, qdot, theta, omega, ws, pieces);
-  out.noalias() = def_.damping * qdot;
-  out.noalias() += def_.stiffness * q;
-  out.noalias() += directions_ * ws.element_force;
+  set_product(def_.damping, qdot.data(), out.data());
+  add_product(def_.stiffness, q.data(), out.data());
+  add_product(directions_, ws.element_force.data(), out.data());
 }
 
 void System::external_force(const PhaseBasis& basis,
@@ -155,15 +156,17 @@ void System::rhs(double tau, const Eigen::Ref<const Eigen::VectorXd>& y,
   const Eigen::Index n = dofs();
   const double theta = omega * tau;
   restoring_force(y.head(n), y.segment(n, n), theta, omega, ws, ws.generalized, pieces);
-  ws.generalized = -ws.generalized;
-  const Eigen::Index H = def_.force.cos_coeffs.cols();
-  ws.generalized += def_.force.mean;
-  if (H > 0) {
-    ws.generalized.noalias() += def_.force.cos_coeffs * ws.basis.cos_h().head(H);
-    ws.generalized.noalias() += def_.force.sin_coeffs * ws.basis.sin_h().head(H);
+  // F(theta) - R in the order of the Eigen expressions it replaces:
+  // -R + mean + (cos part) + (sin part), each product summed first.
+  double* gen = ws.generalized.data();
+  const ForceSeries& f = def_.force;
+  for (Eigen::Index i = 0; i < n; ++i) gen[i] = -gen[i] + f.mean[i];
+  if (f.cos_coeffs.cols() > 0) {
+    add_product(f.cos_coeffs, ws.basis.cos_h().data(), gen);
+    add_product(f.sin_coeffs, ws.basis.sin_h().data(), gen);
   }
-  dydt.head(n) = y.tail(n);
-  dydt.tail(n).noalias() = mass_inverse_ * ws.generalized;
+  for (Eigen::Index i = 0; i < n; ++i) dydt[i] = y[n + i];
+  set_product(mass_inverse_, gen, dydt.data() + n);
 }
 
 void System::rhs_jacobian(double tau,

@@ -128,6 +128,8 @@ class RkIntegrator {
 
  private:
   double try_step(double h);  // stages, y_new_, f_new_; returns error norm
+  void combine(const Eigen::VectorXd& base, const double* w, int cols, double h,
+               Eigen::VectorXd& out) const;
   double error_norm(double h);
   double initial_step(double t_end);
   void build_dense();
@@ -152,6 +154,10 @@ class RkIntegrator {
   bool dense_ready_ = false;
   IntegrationCounters counters_;
   std::string message_;
+  // Scratch of accept_with_switches (kept to avoid allocations per step).
+  std::vector<double> roots_;
+  std::vector<int> candidates_, crossed_;
+  Eigen::VectorXd y_switch_;
 };
 
 }  // namespace pg

@@ -45,6 +45,8 @@ struct RkTableau {
   Eigen::MatrixXd a_extra;  // extra x (s + 1 + extra)
   Eigen::MatrixXd d;        // (power - 3) x (s + 1 + extra) (DOP853)
   int interpolator_power = 0;
+  // a and a_extra row-major: a stage's weights contiguous (the stage loop).
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> a_rows, a_extra_rows;
 
   int extra_stages() const { return static_cast<int>(c_extra.size()); }
   int total_stages() const { return stages + 1 + extra_stages(); }
