@@ -59,8 +59,12 @@ void SystemOde::evaluate(double t, const Eigen::Ref<const Eigen::VectorXd>& y,
                          Eigen::Ref<Eigen::VectorXd> dydt) {
   // The equations of motion are System::rhs's; with frozen modes each dead
   // zone stays on its piece over the step (the kinks are located events).
-  system_.rhs(t, y.head(2 * n_), omega_, ws_, dydt.head(2 * n_), frozen_ ? &modes_ : nullptr);
-  if (cols_ == 0) return;
+  const Eigen::VectorXi* pieces = frozen_ ? &modes_ : nullptr;
+  if (cols_ == 0) {  // the state alone: no head() views (a Ref temporary each)
+    system_.rhs(t, y, omega_, ws_, dydt, pieces);
+    return;
+  }
+  system_.rhs(t, y.head(2 * n_), omega_, ws_, dydt.head(2 * n_), pieces);
   for (int j = 0; j < m_; ++j) {
     const double k = system_.element_stiffness(j, ws_);
     const bool contact = frozen_ ? modes_[j] != 0 : dead_zone_slope(ws_.deflection[j], gaps_[j]) != 0.0;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace pg {
 namespace {
@@ -39,6 +40,37 @@ void validate_element(const Element& e, Eigen::Index n) {
           what + ": damping must be finite and >= 0");
   e.stiffness.validate((what + ".stiffness").c_str());
   e.excitation.validate((what + ".excitation").c_str());
+}
+
+// Element quantities into ws on raw pointers (the basis set at the phase):
+// the inner loop of System::rhs, shared with evaluate_elements.
+void element_forces(const std::vector<Element>& elements, const Eigen::MatrixXd& G,
+                    const double* q, const double* v, double omega, SystemWorkspace& ws,
+                    const Eigen::VectorXi* pieces) {
+  set_transposed_product(G, q, ws.deflection.data());
+  set_transposed_product(G, v, ws.deflection_rate.data());
+  for (std::size_t j = 0; j < elements.size(); ++j) {
+    const Element& e = elements[j];
+    ws.deflection[j] -= e.excitation.value(ws.basis);
+    ws.deflection_rate[j] -= omega * e.excitation.derivative(ws.basis);
+    const double d = ws.deflection[j];
+    const int piece = pieces ? (*pieces)[j] : 0;
+    const double f = pieces ? dead_zone_piece(piece, d, e.half_gap) : dead_zone(d, e.half_gap);
+    // Mesh damping acts at all times, also in the gap (MODEL.md section 2),
+    // unless the element damps only in contact: then on the held piece (an
+    // integrator's step) or by the deflection.
+    const bool damped = pieces ? (!e.damping_in_contact_only || piece != 0) : damper_acts(e, d);
+    const double c = damped ? e.damping : 0.0;
+    ws.element_force[j] = e.stiffness.value(ws.basis) * f + c * ws.deflection_rate[j];
+  }
+}
+
+// R = C v + K q + G W, in the order of the Eigen expressions it replaced.
+void restoring(const SystemDefinition& def, const Eigen::MatrixXd& G, const double* q,
+               const double* v, const double* w, double* out) {
+  set_product(def.damping, v, out);
+  add_product(def.stiffness, q, out);
+  add_product(G, w, out);
 }
 
 }  // namespace
@@ -108,21 +140,7 @@ void System::evaluate_elements(const Eigen::Ref<const Eigen::VectorXd>& q,
                                SystemWorkspace& ws,
                                const Eigen::VectorXi* pieces) const {
   ws.basis.set_phase(theta);
-  set_transposed_product(directions_, q.data(), ws.deflection.data());
-  set_transposed_product(directions_, qdot.data(), ws.deflection_rate.data());
-  for (int j = 0; j < num_elements(); ++j) {
-    const Element& e = def_.elements[j];
-    ws.deflection[j] -= e.excitation.value(ws.basis);
-    ws.deflection_rate[j] -= omega * e.excitation.derivative(ws.basis);
-    const double d = ws.deflection[j];
-    const double f = pieces ? dead_zone_piece((*pieces)[j], d, e.half_gap) : dead_zone(d, e.half_gap);
-    // Mesh damping acts at all times, also in the gap (MODEL.md section 2),
-    // unless the element damps only in contact: then on the held piece (an
-    // integrator's step) or by the deflection.
-    const bool damped = pieces ? (!e.damping_in_contact_only || (*pieces)[j] != 0) : damper_acts(e, d);
-    const double c = damped ? e.damping : 0.0;
-    ws.element_force[j] = e.stiffness.value(ws.basis) * f + c * ws.deflection_rate[j];
-  }
+  element_forces(def_.elements, directions_, q.data(), qdot.data(), omega, ws, pieces);
 }
 
 double System::element_stiffness(int j, const SystemWorkspace& ws) const {
@@ -135,9 +153,7 @@ void System::restoring_force(const Eigen::Ref<const Eigen::VectorXd>& q,
                              Eigen::Ref<Eigen::VectorXd> out,
                              const Eigen::VectorXi* pieces) const {
   evaluate_elements(q, qdot, theta, omega, ws, pieces);
-  set_product(def_.damping, qdot.data(), out.data());
-  add_product(def_.stiffness, q.data(), out.data());
-  add_product(directions_, ws.element_force.data(), out.data());
+  restoring(def_, directions_, q.data(), qdot.data(), ws.element_force.data(), out.data());
 }
 
 void System::external_force(const PhaseBasis& basis,
@@ -153,9 +169,13 @@ void System::rhs(double tau, const Eigen::Ref<const Eigen::VectorXd>& y,
                  double omega, SystemWorkspace& ws,
                  Eigen::Ref<Eigen::VectorXd> dydt,
                  const Eigen::VectorXi* pieces) const {
+  // restoring_force inlined on raw pointers: no Ref temporaries per call.
   const Eigen::Index n = dofs();
-  const double theta = omega * tau;
-  restoring_force(y.head(n), y.segment(n, n), theta, omega, ws, ws.generalized, pieces);
+  const double* q = y.data();
+  const double* v = y.data() + n;
+  ws.basis.set_phase(omega * tau);
+  element_forces(def_.elements, directions_, q, v, omega, ws, pieces);
+  restoring(def_, directions_, q, v, ws.element_force.data(), ws.generalized.data());
   // F(theta) - R in the order of the Eigen expressions it replaces:
   // -R + mean + (cos part) + (sin part), each product summed first.
   double* gen = ws.generalized.data();
@@ -165,8 +185,9 @@ void System::rhs(double tau, const Eigen::Ref<const Eigen::VectorXd>& y,
     add_product(f.cos_coeffs, ws.basis.cos_h().data(), gen);
     add_product(f.sin_coeffs, ws.basis.sin_h().data(), gen);
   }
-  for (Eigen::Index i = 0; i < n; ++i) dydt[i] = y[n + i];
-  set_product(mass_inverse_, gen, dydt.data() + n);
+  double* out = dydt.data();
+  for (Eigen::Index i = 0; i < n; ++i) out[i] = v[i];
+  set_product(mass_inverse_, gen, out + n);
 }
 
 void System::rhs_jacobian(double tau,
