@@ -4,6 +4,8 @@
 #include <chrono>
 #include <stdexcept>
 
+#include "pg/system/small_products.hpp"
+
 namespace pg {
 
 void ContactEvents::resize(int m) {
@@ -57,8 +59,12 @@ void SystemOde::evaluate(double t, const Eigen::Ref<const Eigen::VectorXd>& y,
                          Eigen::Ref<Eigen::VectorXd> dydt) {
   // The equations of motion are System::rhs's; with frozen modes each dead
   // zone stays on its piece over the step (the kinks are located events).
-  system_.rhs(t, y.head(2 * n_), omega_, ws_, dydt.head(2 * n_), frozen_ ? &modes_ : nullptr);
-  if (cols_ == 0) return;
+  const Eigen::VectorXi* pieces = frozen_ ? &modes_ : nullptr;
+  if (cols_ == 0) {  // the state alone: no head() views (a Ref temporary each)
+    system_.rhs(t, y, omega_, ws_, dydt, pieces);
+    return;
+  }
+  system_.rhs(t, y.head(2 * n_), omega_, ws_, dydt.head(2 * n_), pieces);
   for (int j = 0; j < m_; ++j) {
     const double k = system_.element_stiffness(j, ws_);
     const bool contact = frozen_ ? modes_[j] != 0 : dead_zone_slope(ws_.deflection[j], gaps_[j]) != 0.0;
@@ -97,7 +103,7 @@ void SystemOde::apply_saltation(int j, double delta_c, Eigen::Ref<Eigen::VectorX
 void SystemOde::deflections(double t, const Eigen::Ref<const Eigen::VectorXd>& y,
                             Eigen::Ref<Eigen::VectorXd> out) {
   ws_.basis.set_phase(omega_ * t);
-  out.noalias() = g_t_ * y.head(n_);
+  set_product(g_t_, y.data(), out.data());
   for (int j = 0; j < m_; ++j) {
     out[j] -= system_.element(j).excitation.value(ws_.basis);
   }
@@ -123,9 +129,10 @@ void SystemOde::switch_values(double t,
 
 bool SystemOde::switch_rates(double t, const Eigen::Ref<const Eigen::VectorXd>& y,
                              Eigen::Ref<Eigen::VectorXd> rates) {
-  const double theta = omega_ * t;
+  // The basis is usually at this phase already (switch_values just ran).
+  ws_.basis.set_phase(omega_ * t);
   for (int j = 0; j < m_; ++j) {
-    const double rho = g_t_.row(j).dot(y.segment(n_, n_)) - omega_ * system_.element(j).excitation.derivative(theta);
+    const double rho = g_t_.row(j).dot(y.segment(n_, n_)) - omega_ * system_.element(j).excitation.derivative(ws_.basis);
     const double b = gaps_[j];
     double upper = 0.0, lower = 0.0;  // inactive boundaries do not move
     if (b > 0.0) {
