@@ -534,7 +534,9 @@ def _fold(model, f, after: int, sign: int, certified: bool, param: np.ndarray, a
                 output=output, amplitude_before=before, amplitude_after=float(after_amp),
                 amplitudes=dict(zip(model.output_names, np.asarray(f.amplitude).tolist())),
                 located=bool(f.converged), parameter=lam, certified=certified,
-                target_stable=ends_stable and not math.isnan(after_amp), z=np.asarray(f.z, dtype=float))
+                target_stable=ends_stable and not math.isnan(after_amp),
+                # HBM folds only (a shooting branch's fold has no harmonics).
+                z=np.asarray(f.z, dtype=float) if hasattr(f, "z") else None)
 
 
 @dataclass(frozen=True)
