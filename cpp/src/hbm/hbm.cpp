@@ -459,14 +459,11 @@ Eigen::VectorXd HarmonicBalance::initial_guess(double lambda, std::string* note)
   return z;
 }
 
-const HarmonicBalance::PhaseGrid& HarmonicBalance::phase_grid(int samples) const {
-  for (const auto& g : phase_grids_) {
-    if (g.first == samples) return *g.second;
-  }
-  const int m = elements_, H = harmonics(), nu = options_.subharmonic;
+const HarmonicBalance::PhaseGrid& HarmonicBalance::output_grid() const {
+  if (output_grid_) return *output_grid_;
+  const int m = elements_, H = harmonics(), nu = options_.subharmonic, samples = options_.output_samples;
   auto grid = std::make_unique<PhaseGrid>();
   grid->synthesis.resize(nc_, samples);
-  grid->stiffness.resize(m, samples);
   grid->excitation.resize(m, samples);
   for (int s = 0; s < samples; ++s) {
     const double phi = 2.0 * M_PI * s / samples;
@@ -476,12 +473,11 @@ const HarmonicBalance::PhaseGrid& HarmonicBalance::phase_grid(int samples) const
       grid->synthesis(AftBasis::sin_index(k), s) = std::sin(k * phi);
     }
     for (int j = 0; j < m; ++j) {
-      grid->stiffness(j, s) = system_.element(j).stiffness.value(nu * phi);
       grid->excitation(j, s) = system_.element(j).excitation.value(nu * phi);
     }
   }
-  phase_grids_.emplace_back(samples, std::move(grid));
-  return *phase_grids_.back().second;
+  output_grid_ = std::move(grid);
+  return *output_grid_;
 }
 
 void HarmonicBalance::deflection_range(const Eigen::Ref<const Eigen::VectorXd>& z,
@@ -489,7 +485,7 @@ void HarmonicBalance::deflection_range(const Eigen::Ref<const Eigen::VectorXd>& 
   const int n = dofs_;
   const double eps = scale_at(z[n * nc_]);
   const Eigen::Map<const Eigen::MatrixXd> Q(z.data(), n, nc_);
-  const PhaseGrid& grid = phase_grid(options_.output_samples);
+  const PhaseGrid& grid = output_grid();
   const Eigen::MatrixXd modal = system_.directions().transpose() * Q;  // m x nc
   const Eigen::MatrixXd d = modal * grid.synthesis - eps * grid.excitation;
   *min_deflection = d.rowwise().minCoeff();
@@ -497,8 +493,8 @@ void HarmonicBalance::deflection_range(const Eigen::Ref<const Eigen::VectorXd>& 
 }
 
 HbmPointOutputs HarmonicBalance::outputs(const Eigen::Ref<const Eigen::VectorXd>& z) const {
-  const int n = dofs_, m = elements_, H = harmonics(), nu = options_.subharmonic;
-  const int nx = n * nc_, Ns = options_.output_samples;
+  const int n = dofs_, m = elements_, nu = options_.subharmonic;
+  const int nx = n * nc_;
   const double lambda = z[nx];
   HbmPointOutputs out;
   out.omega = omega_at(lambda);
@@ -513,14 +509,16 @@ HbmPointOutputs HarmonicBalance::outputs(const Eigen::Ref<const Eigen::VectorXd>
                                   out.output_coefficients(o, AftBasis::sin_index(nu)));
   }
   // Fine time grid: q(phi), e_j(nu phi) with all their harmonics.
-  const PhaseGrid& grid = phase_grid(Ns);
+  const PhaseGrid& grid = output_grid();
   const Eigen::MatrixXd& synth = grid.synthesis;
   const Eigen::MatrixXd esamp = eps * grid.excitation;
   const Eigen::MatrixXd q = Q * synth;
   const Eigen::MatrixXd y = system_.output_map() * q - system_.output_excitation() * esamp;
   out.mean = y.rowwise().mean();
   out.peak_to_peak = y.rowwise().maxCoeff() - y.rowwise().minCoeff();
-  deflection_range(z, &out.min_deflection, &out.max_deflection);
+  const Eigen::MatrixXd d = system_.directions().transpose() * q - esamp;  // as deflection_range, from q
+  out.min_deflection = d.rowwise().minCoeff();
+  out.max_deflection = d.rowwise().maxCoeff();
   out.regime.resize(m);
   for (int j = 0; j < m; ++j) {
     const double bj = system_.half_gaps()[j];

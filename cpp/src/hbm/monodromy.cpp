@@ -6,10 +6,10 @@
 // each piece has one contact state, and, with stiffness ripple, at uniform
 // sample phases; on a piece the smooth part (the ripple k_j(theta)) is
 // integrated by the fourth-order Magnus method with two Gauss points
-// (Iserles & Norsett 1999), exp by Pade scaling and squaring.  Holding the contact stiffness per uniform sample instead is
-// first order in the sample step at every contact change: ~2e-2 in the
-// multiplier at 512 samples, enough to flag a period doubling on the wrong
-// side of a branch point.
+// (Iserles & Norsett 1999), exp by Pade scaling and squaring.  Holding the
+// contact stiffness per uniform sample instead is first order in the sample
+// step at every contact change: ~2e-2 in the multiplier at 512 samples,
+// enough to flag a period doubling on the wrong side of a branch point.
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -118,8 +118,7 @@ Eigen::MatrixXd HarmonicBalance::monodromy(const Eigen::Ref<const Eigen::VectorX
   // of the residual finds, on the residual's own grid, dips between its
   // samples included, so that the monodromy linearises about the contact
   // segments the solution was computed with.
-  const PhaseGrid& grid = phase_grid(basis_.samples());
-  const Eigen::MatrixXd d = grid.synthesis.transpose() * modal - eps * grid.excitation.transpose();  // N x m
+  const Eigen::MatrixXd d = basis_.synthesis().transpose() * modal - eps * excitation_samples_;  // N x m, as delta_
   Eigen::MatrixXcd poly(2 * D + 1, m);
   std::vector<double> cuts{0.0, 2.0 * M_PI};
   for (int j = 0; j < m; ++j) {

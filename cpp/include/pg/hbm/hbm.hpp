@@ -136,19 +136,19 @@ class HarmonicBalance final : public ParametricResidual {
   Eigen::MatrixXd monodromy(const Eigen::Ref<const Eigen::VectorXd>& z, int samples) const;
 
  private:
-  // The Omega-independent samples of a uniform grid phi_s = 2 pi s / Ns:
-  // the Fourier basis and each element's stiffness and error at nu phi_s.
-  // outputs() and monodromy() evaluate them at every branch point, and the
-  // trigonometric calls were a third of a branch's time (issue 9 profile).
+  // The Omega-independent samples of the output grid phi_s = 2 pi s / Ns
+  // (Ns = HbmOptions::output_samples): the Fourier basis and each element's
+  // error at nu phi_s.  outputs() and deflection_range() evaluate them at
+  // every branch point, and the trigonometric calls were a third of a
+  // branch's time (issue 9 profile).
   struct PhaseGrid {
     Eigen::MatrixXd synthesis;   // nc x Ns: [1, cos k phi_s, sin k phi_s]
-    Eigen::MatrixXd stiffness;   // m x Ns: k_j(nu phi_s)
     Eigen::MatrixXd excitation;  // m x Ns: e_j(nu phi_s)
   };
-  // Built on first use per Ns and kept (a branch asks for one or two Ns).
-  // Like Evaluate's workspaces, not for concurrent use of one object.
-  const PhaseGrid& phase_grid(int samples) const;
-  mutable std::vector<std::pair<int, std::unique_ptr<const PhaseGrid>>> phase_grids_;
+  // Built on first use and kept.  Like Evaluate's workspaces, not for
+  // concurrent use of one object.
+  const PhaseGrid& output_grid() const;
+  mutable std::unique_ptr<const PhaseGrid> output_grid_;
 
   // Frequency-domain part: K, C_total, M per harmonic (exact), into r, the
   // x-block of the row-major Jacobian (if jac) and dR/dOmega (if dr_domega).
