@@ -59,6 +59,53 @@ def test_auto_equals_transient_and_falls_back_where_newton_cannot_help() -> None
     assert _rel(fb.amplitude, tr.amplitude) <= 1e-6
 
 
+@pytest.mark.parametrize("model", [pg.GearPairModel(), pg.GearPairModel(zeta=0.02, Fm=0.2, Fa=0.1)],
+                         ids=["baseline", "zeta0.02"])
+@pytest.mark.parametrize("direction", ["up", "down"])
+def test_auto_sweep_equals_the_transient_sweep(model: pg.GearPairModel, direction: str) -> None:
+    # A sweep with method "auto" starts every point from the previous orbit:
+    # after one period that moves the state by < 5 % it shoots at once, and
+    # a flip-unstable orbit sends it on to the period-doubled one.  Point by
+    # point it must agree with the plain transient sweep: the same motion
+    # (periodic, same period multiple), the same jumps, the amplitude within
+    # 1e-6 (shooting tol 1e-9 and steady_tol 1e-8 leave ~2e-7).
+    grid = np.linspace(0.3, 2.0, 100)
+    au = integrate.sweep(model, grid, direction, method="auto")
+    tr = integrate.sweep(model, grid, direction)
+    assert np.array_equal(au.periodic, tr.periodic)
+    both = au.periodic & tr.periodic
+    assert np.array_equal(au.period_multiple[both], tr.period_multiple[both])
+    rel = np.abs(au.amplitude["x"][both] / tr.amplitude["x"][both] - 1.0)
+    assert rel.max() <= 1e-6
+    assert [(j.omega_from, j.omega_to) for j in au.jumps_of("x")] == \
+        [(j.omega_from, j.omega_to) for j in tr.jumps_of("x")]
+    shot = [p for p in au.points if p.method == "shooting"]
+    assert len(shot) >= 0.9 * both.sum()
+    # Most points continue from the orbit before: one transient period.
+    assert sum(p.transient_periods <= 1 for p in shot) >= 0.6 * len(shot)
+
+
+def test_auto_shoots_period_doubled_orbits_at_their_own_period() -> None:
+    # Up the baseline's 2-periodic window (Omega 0.565-0.60 on this grid):
+    # the 1-periodic orbit is unstable by a flip there, auto shoots P = 2.  At
+    # 0.5819 the transient needs 621 periods; Newton on the 4-period map
+    # from a short transient converges to the 2-periodic orbit, which auto
+    # must report at its own period 2.
+    grid = np.linspace(0.3, 2.0, 200)[26:34]
+    au = integrate.sweep(pg.GearPairModel(), grid, "up", method="auto")
+    tr = integrate.sweep(pg.GearPairModel(), grid, "up")
+    doubled = [k for k, p in enumerate(tr.points) if p.period_multiple == 2]
+    assert len(doubled) >= 3 and tr.points[-1].period_multiple == 2
+    for k in doubled:
+        p, q = au.points[k], tr.points[k]
+        assert p.method == "shooting" and p.period_multiple == 2, p.message
+        assert p.stable and abs(p.amplitude["x"] / q.amplitude["x"] - 1.0) <= 1e-6
+        # Magnitudes: the half orders change sign with the period the window starts in.
+        assert p.harmonics["x"].shape == q.harmonics["x"].shape
+        assert np.allclose(np.abs(p.harmonics["x"]), np.abs(q.harmonics["x"]), rtol=0,
+                           atol=1e-6 * q.amplitude["x"])
+
+
 def _unstable_hbm_point(model, omegas, harmonics: int = 15):
     """The HBM (H = 15, Hill stability) point at the first omega whose
     solution from the branch is unstable."""

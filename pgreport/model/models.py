@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -49,6 +50,18 @@ class Model:
     @property
     def mesh_names(self) -> list[str]:
         return list(self._mesh_names)
+
+    @cached_property
+    def output_map(self) -> np.ndarray:
+        """T: outputs = T q - output_excitation e(tau) (the system is immutable)."""
+        return np.asarray(self.system.output_map)
+
+    @cached_property
+    def output_offset_at_phase0(self) -> np.ndarray:
+        """The excitation part of the outputs at phase 0, output_excitation e(0):
+        outputs at a Poincare section are T q - this."""
+        e0 = np.array([e.excitation.value(0.0) for e in self.system.elements])
+        return np.asarray(self.system.output_excitation) @ e0
 
     @property
     def primary_output(self) -> str:

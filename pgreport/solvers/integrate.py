@@ -289,33 +289,34 @@ class SteadyState:
 
 
 def _analyse(model: Model, r: Any, o: SteadyStateOptions) -> SteadyState:
-    """Named statistics of one C++ SteadyStateResult."""
+    """Named statistics of one C++ SteadyStateResult.  Called once a point of
+    every sweep: kept to few numpy calls (each costs microseconds)."""
     names, meshes = model.output_names, model.mesh_names
     outputs = np.asarray(r.outputs)
-    periodic = r.status == "periodic"
+    status = r.status
+    periodic = status == "periodic"
     ps = max(int(r.sampled_periods), 1)
     base = int(r.period_multiple) if periodic else ps  # base frequency Omega / base
     stride = ps // base
-    ok = outputs.shape[1] > 0 and np.all(np.isfinite(outputs)) and r.status != "failed"
+    # A NaN or an infinity anywhere makes the sum non-finite: one reduction.
+    ok = outputs.shape[1] > 0 and status != "failed" and math.isfinite(float(outputs.sum()))
     orders = np.arange(o.harmonics * base + 1) / base
     if ok:
-        spectrum = np.fft.rfft(outputs, axis=1) / outputs.shape[1]
-        spectrum[:, 1:] *= 2.0
-        bins = np.arange(len(orders)) * stride
-        bins = bins[bins < spectrum.shape[1]]
+        spectrum = np.fft.rfft(outputs, axis=1)
+        spectrum *= 2.0 / outputs.shape[1]
+        mean = spectrum[:, 0].real / 2.0  # bin 0 / N is the mean
+        bins = np.arange(0, min(len(orders) * stride, spectrum.shape[1]), stride)
         phasors = spectrum[:, bins]
+        phasors[:, 0] /= 2.0
         fundamental = spectrum[:, ps] if ps < spectrum.shape[1] else np.full(len(names), np.nan)
         lo, hi = outputs.min(axis=1), outputs.max(axis=1)
-        mean = outputs.mean(axis=1)
     else:
         nan = np.full(len(names), np.nan)
         phasors = np.full((len(names), len(orders)), np.nan + 0j)
         fundamental, lo, hi, mean = nan + 0j, nan, nan, nan
     n = model.system.dofs
     poincare = np.asarray(r.poincare).reshape(2 * n, -1)
-    theta0 = np.asarray(model.system.output_map) @ poincare[:n] - (
-        np.asarray(model.system.output_excitation)
-        @ np.array([e.excitation.value(0.0) for e in model.system.elements]))[:, None]
+    theta0 = model.output_map @ poincare[:n] - model.output_offset_at_phase0[:, None]
     kinds = ("contact_loss", "contact_regain", "back_collision", "back_release")
     m_count = len(meshes)
 
@@ -323,20 +324,22 @@ def _analyse(model: Model, r: Any, o: SteadyStateOptions) -> SteadyState:
         a = np.asarray(values)
         return a if a.shape == (m_count,) else np.full(m_count, fill)  # failed early
 
-    counts = {k: per_mesh(getattr(r.events, k), 0) for k in kinds}
+    events = r.events
+    counts = {k: per_mesh(getattr(events, k), 0) for k in kinds}
     regimes = [regime_name(int(g)) for g in per_mesh(r.regime, -1)]
     c = r.counters
     lyapunov, lyapunov_error = float(r.lyapunov), float(r.lyapunov_error)
     section = np.asarray(r.lyapunov_section)
     k01 = math.nan
-    if section.size and r.status == "not_periodic":
-        observed = np.asarray(model.system.output_map) @ section.reshape(2 * n, -1)[:n]
+    if section.size and status == "not_periodic":
+        observed = model.output_map @ section.reshape(2 * n, -1)[:n]
         k01 = chaos.zero_one_test(observed[int(np.argmax(np.var(observed, axis=1)))])
-    fm = np.asarray(r.floquet_multipliers) if periodic and np.asarray(r.floquet_multipliers).size else None
-    samples = outputs.shape[1]
-    time_axis = np.arange(samples) * (2 * math.pi / r.omega) / o.samples_per_period
+    fm = np.asarray(r.floquet_multipliers) if periodic else None
+    fm = fm if fm is not None and fm.size else None
+    time_axis = (np.arange(outputs.shape[1]) * (2 * math.pi / r.omega) / o.samples_per_period
+                 if o.time_series else None)
     return SteadyState(
-        omega=float(r.omega), status=r.status, message=r.message, periodic=periodic,
+        omega=float(r.omega), status=status, message=r.message, periodic=periodic,
         period_multiple=int(r.period_multiple), transient_periods=int(r.transient_periods),
         sampled_periods=int(r.sampled_periods), residual=float(r.residual),
         mean=dict(zip(names, map(float, mean))),
@@ -358,7 +361,7 @@ def _analyse(model: Model, r: Any, o: SteadyStateOptions) -> SteadyState:
         steps=int(c.steps), rejected_steps=int(c.rejected_steps),
         rhs_evaluations=int(c.rhs_evaluations), switches=int(c.switches), seconds=float(r.seconds),
         rhs_seconds=float(r.rhs_seconds),
-        time=time_axis if o.time_series else None,
+        time=time_axis,
         series={k: outputs[i].copy() for i, k in enumerate(names)} if o.time_series else None,
         deflection=({m: np.asarray(r.deflections)[j].copy() for j, m in enumerate(meshes)}
                     if o.time_series else None),
@@ -366,7 +369,7 @@ def _analyse(model: Model, r: Any, o: SteadyStateOptions) -> SteadyState:
         jacobian_evaluations=int(r.jacobian_evaluations),
         stable=bool(r.stable) if periodic else None,
         lyapunov=lyapunov, lyapunov_error=lyapunov_error, chaos_01=k01,
-        motion=chaos.classify_motion(r.status, lyapunov, lyapunov_error, k01),
+        motion=chaos.classify_motion(status, lyapunov, lyapunov_error, k01),
     )
 
 

@@ -157,7 +157,9 @@ class Transient {
   bool failed() const { return failed_; }
   const std::string& message() const { return message_; }
   const Eigen::VectorXd& state() const { return y_; }
-  const Eigen::VectorXd& previous() const { return history_[history_.size() - 2]; }
+  const Eigen::VectorXd& previous() const { return back(1); }
+  // The state P periods before the current one (P <= done()).
+  const Eigen::VectorXd& back(int P) const { return history_[history_.size() - 1 - P]; }
   const IntegrationCounters& counters() const { return integ_.counters(); }
   double rhs_seconds() const { return ode_.rhs_seconds(); }
 
@@ -336,14 +338,16 @@ void add_newton(const NewtonOutcome& nw, SteadyStateResult& res) {
   res.jacobian_evaluations += nw.jacobians;
 }
 
-// The transient's last step y_{k-1} -> y_k is the linearised period map
-// about the orbit x* (monodromy M): y_{k-1} - x* = (M - I)^-1 (y_k - y_{k-1})
-// within 25 %.  Then the transient is already near x*, in its basin, and x*
-// is the attractor it goes to, not a coexisting one Newton jumped to.
-bool transient_heads_to(const Transient& tr, const Eigen::VectorXd& x, const Eigen::MatrixXd& M) {
-  if (tr.done() < 1 || M.size() == 0) return tr.done() < 1;
+// The transient's last P periods y_{k-P} -> y_k are one step of the
+// linearised P-period map about the orbit x* (monodromy M):
+// y_{k-P} - x* = (M - I)^-1 (y_k - y_{k-P}) within 10 %.  Then the transient
+// is already near x*, in its basin, and x* is the attractor it goes to, not
+// a coexisting one Newton jumped to.
+bool transient_heads_to(const Transient& tr, int P, const Eigen::VectorXd& x,
+                        const Eigen::MatrixXd& M) {
+  if (tr.done() < P || M.size() == 0) return tr.done() < 1;
   const Eigen::VectorXd& yk = tr.state();
-  const Eigen::VectorXd& yp = tr.previous();
+  const Eigen::VectorXd& yp = tr.back(P);
   const Eigen::MatrixXd A = M - Eigen::MatrixXd::Identity(M.rows(), M.cols());
   const Eigen::VectorXd predicted = A.partialPivLu().solve(yk - yp);
   const Eigen::VectorXd actual = yp - x;
@@ -355,47 +359,116 @@ bool transient_heads_to(const Transient& tr, const Eigen::VectorXd& x, const Eig
          (predicted - actual).lpNorm<Eigen::Infinity>() <= 0.1 * actual.lpNorm<Eigen::Infinity>();
 }
 
-// Auto: shooting after transients of growing length (transient_periods,
-// then doubled, kAutoAttempts times at most, while Newton finds a stable
-// orbit the transient is not yet near).  Returns true with `shot`
-// the orbit if Newton converged to a stable orbit the transient heads to;
+// Auto: shooting after transients of growing length (a quick 2 periods
+// when the start is already nearly periodic, transient_periods, then
+// doubled; kAutoAttempts times at most, while Newton finds a stable orbit
+// the transient is not yet near), each time for P = 1, 2, 4, ... while the
+// orbit found loses its stability by a flip.  Returns true with `shot` the
+// orbit if Newton converged to a stable orbit the transient heads to;
 // otherwise `note` says why and res holds the counters spent.
 constexpr int kAutoAttempts = 4;
 
+// A start already close to a periodic orbit (a sweep continuing from the
+// previous point's orbit) needs no long transient: after kQuickPeriods, a
+// period map that moves the state by less than kQuickMove of its size (the
+// distance transient_heads_to accepts) is shot from at once.  When that
+// quick shot is not taken, auto goes on as from any start: the configured
+// transient, then longer ones.
+constexpr int kQuickPeriods = 1;
+constexpr double kQuickMove = 0.05;
+
+// At most this many Newton solves per transient length (period doubling
+// and re-shooting at a shorter period each take one).
+constexpr int kMaxShotsPerAttempt = 6;
+
+// The smallest d dividing P after which the orbit's Poincare points repeat
+// (within 1000 Newton tolerances of the state's size); P if none.
+int repeat_period(const SteadyStateResult& orbit, int P, double tol) {
+  const Eigen::VectorXd x0 = orbit.poincare.col(0);
+  const double scale = std::max(x0.lpNorm<Eigen::Infinity>(), 1e-12);
+  for (int d = 1; d < P; ++d) {
+    if (P % d != 0 || d >= orbit.poincare.cols()) continue;
+    if ((orbit.poincare.col(d) - x0).lpNorm<Eigen::Infinity>() <= 1e3 * tol * scale) return d;
+  }
+  return P;
+}
+
+bool near_periodic(const Transient& tr) {
+  const double scale = std::max(tr.state().lpNorm<Eigen::Infinity>(), 1e-12);
+  return (tr.state() - tr.previous()).lpNorm<Eigen::Infinity>() <= kQuickMove * scale;
+}
+
 bool auto_shoot(const System& system, double omega, const SteadyStateOptions& o, Transient& tr,
                 int& found, SteadyStateResult& res, SteadyStateResult& shot, std::string& note) {
-  int length = o.shooting.transient_periods;
+  const int full = std::min(o.shooting.transient_periods, o.max_transient_periods);
+  int length = full;
+  bool quick = false;
+  if (full > kQuickPeriods) {
+    found = tr.run(kQuickPeriods, res.residual);
+    if (found > 0 || tr.failed()) return false;
+    quick = near_periodic(tr);
+    if (quick) length = kQuickPeriods;
+  }
   for (int attempt = 0; attempt < kAutoAttempts; ++attempt) {
     length = std::min(length, o.max_transient_periods);
     found = tr.run(length, res.residual);
     if (found > 0 || tr.failed()) return false;
-    const NewtonOutcome nw = shoot_newton(system, omega, tr.state(), 1, o);
-    add_newton(nw, res);
-    shot = res;
-    if (nw.converged) take_orbit(system, omega, o, nw, 1, shot);
-    const bool same = nw.converged && shot.stable && transient_heads_to(tr, nw.x, shot.monodromy);
-    if (same) {
-      shot.counters += tr.counters();
-      shot.rhs_seconds += tr.rhs_seconds();
-      shot.transient_periods = tr.done();
-      shot.message = "periodic (shooting: " + nw.message + ") after " +
-                     std::to_string(tr.done()) + " transient periods";
-      add_lyapunov(system, omega, o, shot);
-      return true;
+    bool stable_elsewhere = false;  // Newton's orbit is stable, the transient not near it
+    // P = 1 first; an orbit unstable by a flip (real multiplier < -1) is
+    // where a period-doubled orbit is born, so P = 2, 4, ... are shot next.
+    // A stable P-orbit that repeats after d < P periods is shot again at d,
+    // so that its multipliers and window are those of its own period.
+    Eigen::VectorXd guess = tr.state();
+    for (int P = 1, shots = 0; shots < kMaxShotsPerAttempt; ++shots) {
+      const NewtonOutcome nw = shoot_newton(system, omega, guess, P, o);
+      add_newton(nw, res);
+      shot = res;
+      if (nw.converged) take_orbit(system, omega, o, nw, P, shot);
+      if (nw.converged) res.counters = shot.counters;  // Newton + its window
+      const bool known = shot.floquet_multipliers.size() > 0;
+      if (nw.converged && known && shot.stable && P > 1) {
+        const int d = repeat_period(shot, P, o.shooting.tol);
+        if (d < P) {
+          P = d;
+          guess = nw.x;
+          continue;
+        }
+      }
+      if (nw.converged && shot.stable && transient_heads_to(tr, P, nw.x, shot.monodromy)) {
+        shot.counters += tr.counters();
+        shot.rhs_seconds += tr.rhs_seconds();
+        shot.transient_periods = tr.done();
+        shot.message = "periodic" + (P > 1 ? " with " + std::to_string(P) + " excitation periods" : "") +
+                       " (shooting: " + nw.message + ") after " + std::to_string(tr.done()) +
+                       " transient periods";
+        add_lyapunov(system, omega, o, shot);
+        return true;
+      }
+      const bool flip = nw.converged && known && !shot.stable &&
+                        std::abs(shot.floquet_multipliers[0].imag()) <= 1e-9 &&
+                        shot.floquet_multipliers[0].real() < -1.0;
+      if (flip && 2 * P <= o.max_period_multiple && 2 * P <= tr.done()) {
+        P *= 2;
+        guess = tr.state();
+        continue;
+      }
+      note = !nw.converged ? "; shooting failed: " + nw.message
+             : !known      ? "; shooting orbit not sampled: " + shot.message
+             : !shot.stable ? "; shooting found an unstable orbit (max |mu| = " +
+                                  std::to_string(std::abs(shot.floquet_multipliers[0])) + ")"
+                            : "; shooting found a stable orbit the transient does not yet approach";
+      if (P > 1) note += " (period " + std::to_string(P) + ")";
+      stable_elsewhere = nw.converged && known && shot.stable;
+      break;
     }
-    const bool known = shot.floquet_multipliers.size() > 0;
-    note = !nw.converged ? "; shooting failed: " + nw.message
-           : !known      ? "; shooting orbit not sampled: " + shot.message
-           : !shot.stable ? "; shooting found an unstable orbit (max |mu| = " +
-                                std::to_string(std::abs(shot.floquet_multipliers[0])) + ")"
-                          : "; shooting found a stable orbit the transient does not yet approach";
-    if (nw.converged) res.counters = shot.counters;  // Newton + its window
     // Only a stable orbit the transient is not yet near is worth another
     // try after a longer transient; a failed Newton or an unstable orbit
-    // (the motion is then not this orbit) is left to the transient.
-    if (!nw.converged || !known || !shot.stable) return false;
-    if (length >= o.max_transient_periods) return false;
-    length = std::max(2 * length, length + 8);
+    // (the motion is then not this orbit) is left to the transient, unless
+    // this was the quick shot: then the configured transient comes first.
+    const bool retry = quick || stable_elsewhere;
+    if (!retry || length >= o.max_transient_periods) return false;
+    length = quick ? std::max(full, 2 * length) : std::max(2 * length, length + 8);
+    quick = false;
   }
   return false;
 }
