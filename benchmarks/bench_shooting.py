@@ -10,13 +10,14 @@ Run by ``make bench``.  Printed side by side in one run:
    against a tight reference (shooting, rtol 1e-12, Newton tol 1e-12); the
    transient is converged to steady_tol = 1e-8, Newton to 1e-9.
 2. The 200-point up+down gear-pair sweep (Omega 0.3-2.0), ours (DOP853,
-   dead-zone kinks located, method "transient") vs a numba loop: adaptive
-   Dormand-Prince 5(4) with SciPy's step control, the dead zone evaluated in
-   the RHS as is (fixed structure: no event location), the same per-period
-   transient length as ours at every point, sampled on 256 points per
-   period.  Amplitude errors (median over the periodic points) of both
-   against a tight (rtol 1e-12) sweep of ours; numba is run at decreasing
-   rtol until it matches our accuracy.
+   dead-zone kinks located; methods "transient" and "auto") vs a numba loop:
+   adaptive Dormand-Prince 5(4) with SciPy's step control, the dead zone
+   evaluated in the RHS as is (fixed structure: no event location), the
+   same per-point transient length as our transient method at every point,
+   sampled on 256 points per period.  Amplitude errors (median over the
+   periodic points) against the exact orbits (shooting at rtol 1e-12, tol
+   1e-12); numba is run at rtol down to 1/1000 of ours, the runs interleaved
+   in three rounds, the best time of each kept.
 """
 from __future__ import annotations
 
@@ -188,6 +189,21 @@ if numba is not None:
         return amps
 
 
+def _true_orbit_amplitudes(g, sweep) -> np.ndarray:
+    """The exact orbit's amplitude at each periodic point of a sweep: Newton
+    on the period map (rtol 1e-12, tol 1e-12) from the sweep's orbit, at its
+    period multiple.  Not a tight transient sweep: a transient stops at
+    steady_tol, and its orbit is off by as much (6e-10 here) whatever the
+    rtol, the same way for ours and for a loop run over our lengths."""
+    out = np.full(len(sweep.points), np.nan)
+    for i, p in enumerate(sweep.points):
+        if p.periodic:
+            sh = shooting.solve(g, p.omega, guess=p.start_state, period_multiple=p.period_multiple,
+                                rtol=1e-12, atol=1e-15, tol=1e-12, lyapunov=False)
+            out[i] = sh.amplitude["x"] if sh.status == "periodic" else np.nan
+    return out
+
+
 def sweep_vs_numba(points: int, rtol: float, max_periods: int) -> None:
     print(f"\nGear-pair sweep, {points} points up + down, Omega 0.3-2.0, rtol {rtol:g}, "
           f"max {max_periods} transient periods")
@@ -203,17 +219,15 @@ def sweep_vs_numba(points: int, rtol: float, max_periods: int) -> None:
 
     p = np.array([g.zeta, g.Fm, g.Fa, g.b, g.khat])
     y0 = np.array([g.Fm + g.b, 0.0])  # the static state
-    t_ours, c_ours, sweeps = _best_cpu(ours, 2)
-    t_auto, c_auto, auto = _best_cpu(lambda: ours("auto"), 2)
+    sweeps, auto = ours(), ours("auto")
     # The numba loop runs exactly our transient length at every point
     # (transient + sampled periods of the periodic ones), so both integrate
     # the same motion over the same time.
     lengths = [np.array([q.transient_periods for q in s.points], dtype=np.int64) for s in sweeps]
     grids = [grid, grid[::-1].copy()]
-    tight = dict(common, rtol=1e-12, atol=1e-15)
-    refs = [integrate.sweep(g, grid, d, **tight).amplitude["x"] for d in ("up", "down")]
-    mask = [s.periodic for s in sweeps]
-    scale = max(np.max(r) for r in refs)
+    refs = [_true_orbit_amplitudes(g, s) for s in sweeps]
+    mask = [s.periodic & np.isfinite(r) for s, r in zip(sweeps, refs)]
+    scale = max(np.nanmax(r) for r in refs)
 
     def error(amps):
         # Median over the periodic points: near the jumps a sweep may sit on
@@ -224,25 +238,47 @@ def sweep_vs_numba(points: int, rtol: float, max_periods: int) -> None:
         return [numba_sweep(gr, y0, p, tol, tol * 1e-3, n, 256, _C, _A, _B, _E) for gr, n in zip(grids, lengths)]
 
     theirs(rtol)  # JIT compile outside the timing
+    tols = (rtol, rtol / 10, rtol / 100, rtol / 1000)
+    runs = {"transient": lambda: ours(), "auto": lambda: ours("auto")}
+    runs.update({tol: (lambda tol=tol: theirs(tol)) for tol in tols})
+    # Repeats interleaved (ours, then numba at each rtol, three rounds), the
+    # best of each kept: a slow phase of a shared machine then cannot fall
+    # on one side only.
+    wall = {k: math.inf for k in runs}
+    cpu = {k: math.inf for k in runs}
+    amps_at = {}
+    for _ in range(3):
+        for k, fn in runs.items():
+            t0, c0 = time.perf_counter(), time.process_time()
+            out = fn()
+            wall[k] = min(wall[k], time.perf_counter() - t0)
+            cpu[k] = min(cpu[k], time.process_time() - c0)
+            amps_at[k] = out
+    t_ours, c_ours, t_auto, c_auto = wall["transient"], cpu["transient"], wall["auto"], cpu["auto"]
     e_ours, e_auto = error([s.amplitude["x"] for s in sweeps]), error([s.amplitude["x"] for s in auto])
     print(f"  ours (DOP853, kinks located): transient {t_ours:6.2f} s wall / {c_ours:6.2f} s CPU "
           f"(error {e_ours:.1e}), auto {t_auto:6.2f} s / {c_auto:6.2f} s CPU (error {e_auto:.1e}); "
           f"{int(sum(lengths[0]) + sum(lengths[1]))} transient periods")
-    equal = None
-    for tol in (rtol, rtol / 10, rtol / 100, rtol / 1000):
-        t_nb, c_nb, amps = _best_cpu(lambda: theirs(tol), 1)
-        e_nb = error(amps)
+    errors = {}
+    for tol in tols:
+        t_nb, c_nb = wall[tol], cpu[tol]
+        errors[tol] = e_nb = error(amps_at[tol])
         print(f"  numba RK45 rtol {tol:7.0e}: {t_nb:6.2f} s wall / {c_nb:6.2f} s CPU, error {e_nb:.1e}   "
               f"ratio vs ours transient {t_nb / t_ours:5.1f}x (CPU {c_nb / c_ours:5.1f}x), "
               f"vs ours auto {t_nb / t_auto:5.1f}x (CPU {c_nb / c_auto:5.1f}x)")
-        if equal is None and e_nb <= max(e_ours, e_auto):
-            equal = (tol, t_nb, c_nb)
-    if equal:
-        print(f"  at equal accuracy (numba rtol {equal[0]:g}): ours transient {equal[1] / t_ours:.1f}x "
-              f"(CPU {equal[2] / c_ours:.1f}x), ours auto {equal[1] / t_auto:.1f}x "
-              f"(CPU {equal[2] / c_auto:.1f}x) faster")
-    else:
-        print("  numba did not reach our accuracy in the rtol range tried")
+    # Equal accuracy, each of ours on its own: the loosest numba rtol whose
+    # error is at most ours; where none is, numba's most accurate run (the
+    # transient length then bounds its error, whatever the rtol).
+    best = min(tols, key=lambda tol: errors[tol])
+    for name, e, t, c in (("transient", e_ours, t_ours, c_ours), ("auto", e_auto, t_auto, c_auto)):
+        match = next((tol for tol in tols if errors[tol] <= e), None)
+        if match is None:
+            print(f"  ours {name} (error {e:.1e}) vs numba's most accurate run (rtol {best:g}, error "
+                  f"{errors[best]:.1e}, {errors[best] / e:.1f}x ours): {wall[best] / t:.1f}x wall, "
+                  f"{cpu[best] / c:.1f}x CPU faster")
+        else:
+            print(f"  at equal accuracy, ours {name} (error {e:.1e}) vs numba rtol {match:g} "
+                  f"(error {errors[match]:.1e}): {wall[match] / t:.1f}x wall, {cpu[match] / c:.1f}x CPU faster")
 
 
 def main() -> None:

@@ -23,6 +23,7 @@ phase theta = Omega tau, displacements in b_c units.  Harmonic phasors follow
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import time
 from dataclasses import dataclass, field
@@ -288,6 +289,19 @@ class SteadyState:
     motion: str = "unknown"
 
 
+@functools.lru_cache(maxsize=64)
+def _dft_columns(samples: int, bins: tuple[int, ...]) -> np.ndarray:
+    """DFT columns exp(-2 pi i k n / N) / N for the bins k, doubled for
+    k > 0 (one-sided amplitudes): a product with these is the few bins the
+    statistics need, far cheaper than an FFT call on a window this short."""
+    n = np.arange(samples)[:, None]
+    k = np.asarray(bins)[None, :]
+    w = np.exp(-2j * np.pi * ((n * k) % samples) / samples) / samples
+    w[:, k[0] > 0] *= 2.0
+    w.flags.writeable = False  # shared by every call with these bins
+    return w
+
+
 def _analyse(model: Model, r: Any, o: SteadyStateOptions) -> SteadyState:
     """Named statistics of one C++ SteadyStateResult.  Called once a point of
     every sweep: kept to few numpy calls (each costs microseconds)."""
@@ -302,13 +316,16 @@ def _analyse(model: Model, r: Any, o: SteadyStateOptions) -> SteadyState:
     ok = outputs.shape[1] > 0 and status != "failed" and math.isfinite(float(outputs.sum()))
     orders = np.arange(o.harmonics * base + 1) / base
     if ok:
-        spectrum = np.fft.rfft(outputs, axis=1)
-        spectrum *= 2.0 / outputs.shape[1]
-        mean = spectrum[:, 0].real / 2.0  # bin 0 / N is the mean
-        bins = np.arange(0, min(len(orders) * stride, spectrum.shape[1]), stride)
-        phasors = spectrum[:, bins]
-        phasors[:, 0] /= 2.0
-        fundamental = spectrum[:, ps] if ps < spectrum.shape[1] else np.full(len(names), np.nan)
+        samples = outputs.shape[1]
+        bins = tuple(range(0, min(len(orders) * stride, samples // 2 + 1), stride))
+        # One-sided: 2 X_k / N, X_0 / N.  einsum, not @: BLAS would start
+        # its threads for this tiny product (measured: twice the CPU time).
+        phasors = np.einsum("on,nk->ok", outputs, _dft_columns(samples, bins))
+        mean = phasors[:, 0].real
+        fundamental = (phasors[:, bins.index(ps)] if ps in bins else
+                       np.einsum("on,n->o", outputs, _dft_columns(samples, (ps,))[:, 0])
+                       if ps <= samples // 2 else
+                       np.full(len(names), np.nan))
         lo, hi = outputs.min(axis=1), outputs.max(axis=1)
     else:
         nan = np.full(len(names), np.nan)
