@@ -69,8 +69,9 @@ def periodic_points(rtol: float) -> None:
              ("gear pair zeta=0.02", pg.GearPairModel(zeta=0.02), (0.6, 1.3, 1.8))]
     print(f"Periodic points: auto / shooting vs transient (rtol {rtol:g}, lyapunov off in all three)")
     print(f"  {'case':22s} {'Omega':>5s} {'transient':>10s} {'auto':>9s} {'shooting':>9s} "
-          f"{'ratio auto':>10s} {'ratio shoot':>11s} {'err trans':>9s} {'err auto':>9s} {'periods':>7s}")
-    ratios = []
+          f"{'ratio auto':>10s} {'ratio shoot':>11s} {'err trans':>9s} {'err auto':>9s} {'periods':>7s}"
+          f"  {'equal accuracy: transient':>26s} {'ratio':>6s}")
+    ratios, equal = [], []
     for label, model, omegas in cases:
         names = model.output_names
         for w in omegas:
@@ -79,12 +80,29 @@ def periodic_points(rtol: float) -> None:
             t_tr, tr = _best(lambda: integrate.steady_state(model, w, **common))
             t_au, au = _best(lambda: integrate.steady_state(model, w, method="auto", **common))
             t_sh, sh = _best(lambda: shooting.solve(model, w, **common))
+            e_tr, e_au = _err(tr.amplitude, ref.amplitude, names), _err(au.amplitude, ref.amplitude, names)
+            line = (f"  {label:22s} {w:5.2f} {t_tr * 1e3:8.1f}ms {t_au * 1e3:7.1f}ms {t_sh * 1e3:7.1f}ms "
+                    f"{t_tr / t_au:9.1f}x {t_tr / t_sh:10.1f}x {e_tr:9.1e} {e_au:9.1e} {tr.transient_periods:7d}")
+            if not (tr.periodic and au.periodic):
+                print(line + "  (not periodic: not a periodic point, left out of the ratios)")
+                continue
             ratios.append(t_tr / t_au)
-            print(f"  {label:22s} {w:5.2f} {t_tr * 1e3:8.1f}ms {t_au * 1e3:7.1f}ms {t_sh * 1e3:7.1f}ms "
-                  f"{t_tr / t_au:9.1f}x {t_tr / t_sh:10.1f}x {_err(tr.amplitude, ref.amplitude, names):9.1e} "
-                  f"{_err(au.amplitude, ref.amplitude, names):9.1e} {tr.transient_periods:7d}"
+            # The transient at the accuracy auto reached: steady_tol tightened
+            # (the transient's error is set by where it stops) until its
+            # error is at most auto's.
+            for steady_tol in (1e-8, 1e-9, 1e-10, 1e-11, 1e-12):
+                t_eq, eq = _best(lambda: integrate.steady_state(model, w, steady_tol=steady_tol, **common))
+                e_eq = _err(eq.amplitude, ref.amplitude, names)
+                if e_eq <= e_au:
+                    break
+            ok = e_eq <= e_au
+            equal.append(t_eq / t_au)
+            print(line + f"  {t_eq * 1e3:7.1f}ms (steady_tol {steady_tol:.0e}, err {e_eq:.1e}"
+                  f"{'' if ok else ', still above auto'}) {t_eq / t_au:5.1f}x"
                   f"{'' if au.method == 'shooting' else '  (auto fell back: ' + au.message + ')'}")
-    print(f"  auto vs transient: median ratio {np.median(ratios):.1f}x, min {np.min(ratios):.1f}x")
+    print(f"  auto vs transient, periodic points: median ratio {np.median(ratios):.1f}x, min "
+          f"{np.min(ratios):.1f}x at the default steady_tol; at equal accuracy median "
+          f"{np.median(equal):.1f}x, min {np.min(equal):.1f}x")
 
 
 if numba is not None:
