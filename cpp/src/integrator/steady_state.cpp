@@ -312,17 +312,22 @@ Eigen::VectorXd start_or_static(const System& system, const Eigen::VectorXd& y0)
 }
 
 // A converged Newton outcome as the periodic orbit of res: window, stability.
+// `exact_multipliers`: the window integrates the variational equations too,
+// so that the multipliers are those of the orbit itself, not of the last
+// Newton Jacobian (evaluated chord steps away: from a start near another
+// orbit, e.g. a sweep's previous one, they can call an unstable orbit stable).
 void take_orbit(const System& system, double omega, const SteadyStateOptions& o,
-                const NewtonOutcome& nw, int P, SteadyStateResult& res) {
+                const NewtonOutcome& nw, int P, SteadyStateResult& res,
+                bool exact_multipliers = false) {
   res.status = SteadyStatus::kPeriodic;
   res.method_used = SteadyMethod::kShooting;
   res.period_multiple = P;
   res.residual = nw.residual;
   res.start_state = nw.x;
   res.sampled_periods = P * o.sample_repeats;
-  // The last Newton Jacobian is the monodromy at an iterate within one chord
-  // step of the orbit; floquet = true recomputes it on the orbit itself.
-  sample_steady_window(system, omega, res.sampled_periods, o, o.floquet, res);
+  // Without the variational window the multipliers are the last Newton
+  // Jacobian's (at an iterate chord steps from the orbit).
+  sample_steady_window(system, omega, res.sampled_periods, o, o.floquet || exact_multipliers, res);
   if (res.status == SteadyStatus::kPeriodic && res.monodromy.size() == 0 &&
       nw.monodromy.size() > 0) {
     res.monodromy = nw.monodromy;
@@ -409,6 +414,21 @@ bool auto_shoot(const System& system, double omega, const SteadyStateOptions& o,
     quick = near_periodic(tr);
     if (quick) length = kQuickPeriods;
   }
+  // The orbit Newton found: its period, start and Newton message.
+  int orbit_period = 1;
+  Eigen::VectorXd orbit_start;
+  std::string orbit_message;
+  const auto accept = [&]() {
+    shot.counters += tr.counters();
+    shot.rhs_seconds += tr.rhs_seconds();
+    shot.transient_periods = tr.done();
+    shot.message = "periodic" +
+                   (orbit_period > 1 ? " with " + std::to_string(orbit_period) + " excitation periods" : "") +
+                   " (shooting: " + orbit_message + ") after " + std::to_string(tr.done()) +
+                   " transient periods";
+    add_lyapunov(system, omega, o, shot);
+    return true;
+  };
   for (int attempt = 0; attempt < kAutoAttempts; ++attempt) {
     length = std::min(length, o.max_transient_periods);
     found = tr.run(length, res.residual);
@@ -423,7 +443,8 @@ bool auto_shoot(const System& system, double omega, const SteadyStateOptions& o,
       const NewtonOutcome nw = shoot_newton(system, omega, guess, P, o);
       add_newton(nw, res);
       shot = res;
-      if (nw.converged) take_orbit(system, omega, o, nw, P, shot);
+      // Auto decides on stability: the orbit's own multipliers.
+      if (nw.converged) take_orbit(system, omega, o, nw, P, shot, true);
       if (nw.converged) res.counters = shot.counters;  // Newton + its window
       const bool known = shot.floquet_multipliers.size() > 0;
       if (nw.converged && known && shot.stable && P > 1) {
@@ -434,16 +455,10 @@ bool auto_shoot(const System& system, double omega, const SteadyStateOptions& o,
           continue;
         }
       }
-      if (nw.converged && shot.stable && transient_heads_to(tr, P, nw.x, shot.monodromy)) {
-        shot.counters += tr.counters();
-        shot.rhs_seconds += tr.rhs_seconds();
-        shot.transient_periods = tr.done();
-        shot.message = "periodic" + (P > 1 ? " with " + std::to_string(P) + " excitation periods" : "") +
-                       " (shooting: " + nw.message + ") after " + std::to_string(tr.done()) +
-                       " transient periods";
-        add_lyapunov(system, omega, o, shot);
-        return true;
-      }
+      orbit_period = P;
+      orbit_start = nw.x;
+      orbit_message = nw.message;
+      if (nw.converged && shot.stable && transient_heads_to(tr, P, nw.x, shot.monodromy)) return accept();
       const bool flip = nw.converged && known && !shot.stable &&
                         std::abs(shot.floquet_multipliers[0].imag()) <= 1e-9 &&
                         shot.floquet_multipliers[0].real() < -1.0;
@@ -461,14 +476,25 @@ bool auto_shoot(const System& system, double omega, const SteadyStateOptions& o,
       stable_elsewhere = nw.converged && known && shot.stable;
       break;
     }
-    // Only a stable orbit the transient is not yet near is worth another
-    // try after a longer transient; a failed Newton or an unstable orbit
-    // (the motion is then not this orbit) is left to the transient, unless
-    // this was the quick shot: then the configured transient comes first.
+    // Only a stable orbit the transient is not yet near is worth a longer
+    // transient; a failed Newton or an unstable orbit (the motion is then
+    // not this orbit) is left to the transient, unless this was the quick
+    // shot: then the configured transient comes first.
     const bool retry = quick || stable_elsewhere;
     if (!retry || length >= o.max_transient_periods) return false;
-    length = quick ? std::max(full, 2 * length) : std::max(2 * length, length + 8);
+    const int next = std::min(quick ? std::max(full, 2 * length) : std::max(2 * length, length + 8),
+                              o.max_transient_periods);
     quick = false;
+    // The orbit is known: the transient is followed period by period up to
+    // the next length and the orbit accepted as soon as the transient is
+    // near it, with no new Newton solve.  Only a transient that still is
+    // not (it may go to another attractor) gets a new shot at `next`.
+    while (stable_elsewhere && tr.done() < next) {
+      found = tr.run(tr.done() + 1, res.residual);
+      if (found > 0 || tr.failed()) return false;
+      if (transient_heads_to(tr, orbit_period, orbit_start, shot.monodromy)) return accept();
+    }
+    length = next;
   }
   return false;
 }
