@@ -126,7 +126,11 @@ class SteadyStateOptions:
 
     ``method``: "transient" (the above), "shooting" (Newton on the period map
     from a short transient, ``shooting``), or "auto" (short transient, then
-    shooting; the full transient if Newton fails or finds an unstable orbit).
+    shooting: after one period when the start is already nearly periodic, as
+    in a sweep, else after ``transient_periods``; P = 2, 4, ... when the
+    orbit found is unstable by a flip; a stable orbit is taken once the
+    transient is near it, judged with the orbit's own multipliers; the full
+    transient if Newton fails or finds an unstable orbit).
     ``lyapunov``: the largest Lyapunov exponent per excitation period,
     ln|mu_max| / P for periodic motion, tangent dynamics over
     ``lyapunov_periods`` (after ``lyapunov_warmup``) otherwise.
@@ -391,10 +395,31 @@ def _analyse(model: Model, r: Any, o: SteadyStateOptions) -> SteadyState:
 
 
 def _options(options: SteadyStateOptions | None, overrides: Mapping[str, Any]) -> SteadyStateOptions:
-    base = options if options is not None else SteadyStateOptions()
+    base = options if options is not None else _default_options()
     if not isinstance(base, SteadyStateOptions):
         raise ParameterError("options", "must be a SteadyStateOptions")
-    return base.with_overrides(**overrides) if overrides else base
+    if not overrides:
+        return base
+    try:
+        # The type too: True == 1 and 1 == 1.0, but floquet=1 is refused.
+        key = tuple(sorted((k, type(v).__name__, v) for k, v in overrides.items()))
+        hash(key)
+    except TypeError:  # an unhashable value: validated (and refused) uncached
+        return base.with_overrides(**overrides)
+    return _with_overrides(base, key)
+
+
+# The options are frozen, so a validated copy can be shared: a sweep point or
+# a study's many steady_state calls with the same keywords then skip the
+# validation (0.2 ms a call, as much as the C++ work of a gear-pair point).
+@functools.lru_cache(maxsize=1)
+def _default_options() -> SteadyStateOptions:
+    return SteadyStateOptions()
+
+
+@functools.lru_cache(maxsize=64)
+def _with_overrides(base: SteadyStateOptions, overrides: tuple[tuple[str, str, Any], ...]) -> SteadyStateOptions:
+    return base.with_overrides(**{k: v for k, _, v in overrides})
 
 
 def _initial(model: Model, y0: np.ndarray | None) -> np.ndarray:
