@@ -36,12 +36,17 @@ except ImportError:  # the sweep comparison needs numba (tools/requirements-dev.
     numba = None
 
 
-def _best(fn, repeats=3):
-    best, out = math.inf, None
-    for _ in range(repeats):
+def _best(fn, repeats=3, budget=0.3, most=50):
+    """Best wall time of at least `repeats` runs, more (up to `most`) while
+    the runs took less than `budget` seconds together: millisecond cases get
+    dozens of runs, as timeit does, so one slow phase of a shared machine
+    does not decide them."""
+    best, out, spent, runs = math.inf, None, 0.0, 0
+    while runs < repeats or (spent < budget and runs < most):
         t0 = time.perf_counter()
         out = fn()
-        best = min(best, time.perf_counter() - t0)
+        dt = time.perf_counter() - t0
+        best, spent, runs = min(best, dt), spent + dt, runs + 1
     return best, out
 
 

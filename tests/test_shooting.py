@@ -106,6 +106,59 @@ def test_auto_shoots_period_doubled_orbits_at_their_own_period() -> None:
                            atol=1e-6 * q.amplitude["x"])
 
 
+def test_auto_waits_for_the_transient_instead_of_shooting_again() -> None:
+    # zeta = 0.02: after the 12-period transient Newton finds the stable
+    # orbit, but the transient is not near it yet.  Auto follows the
+    # transient period by period and takes the orbit when it arrives (21
+    # periods here), between the attempt lengths 12, 24, 48 of a new shot.
+    g = pg.GearPairModel(zeta=0.02)
+    au = integrate.steady_state(g, 1.3, method="auto")
+    tr = integrate.steady_state(g, 1.3, **TIGHT)
+    assert au.method == "shooting" and 12 < au.transient_periods < 24, au.message
+    assert _rel(au.amplitude, tr.amplitude) <= 1e-6
+
+
+@pytest.mark.parametrize("method", ["auto", "transient"])
+def test_multipliers_are_the_orbits_own_with_sample_repeats(method: str) -> None:
+    # A window of sample_repeats periods must not make the monodromy that of
+    # the repeated map (mu^r): the multipliers and the Lyapunov exponent
+    # ln|mu| / P are the same with 1 and 3 repeats.
+    g = pg.GearPairModel()
+    one, three = (integrate.steady_state(g, 1.3, method=method, floquet=True, sample_repeats=r)
+                  for r in (1, 3))
+    assert one.periodic and three.periodic and one.method == three.method
+    assert np.allclose(three.floquet_multipliers, one.floquet_multipliers, rtol=0, atol=1e-8)
+    assert abs(three.lyapunov - one.lyapunov) <= 1e-8
+    assert three.sampled_periods == 3 * one.sampled_periods
+
+
+@pytest.mark.parametrize("case", ["periodic", "period_3", "not_periodic"])
+def test_harmonics_are_the_dft_of_the_sampled_series(case: str) -> None:
+    # The statistics take a few DFT bins by a product with cached columns on
+    # short windows and by an FFT on long ones; both against numpy's rfft of
+    # the sampled series itself (2 X_k / N, the mean X_0 / N).
+    if case == "periodic":
+        model, s = pg.GearPairModel(), integrate.steady_state(pg.GearPairModel(), 1.3, time_series=True)
+    elif case == "period_3":
+        model = pg.GearPairModel(zeta=0.01)
+        s = integrate.steady_state(model, 1.4, time_series=True, sample_repeats=2)
+        assert s.period_multiple == 3
+    else:
+        model = _planetary(0.2)
+        s = integrate.steady_state(model, 0.6, time_series=True, max_transient_periods=100, lyapunov=False)
+        assert s.status == "not_periodic"
+    for name in model.output_names:
+        x = s.series[name]
+        spectrum = np.fft.rfft(x) * (2.0 / len(x))
+        spectrum[0] /= 2.0
+        stride = s.sampled_periods // (s.period_multiple if s.periodic else s.sampled_periods)
+        expected = spectrum[np.arange(len(s.harmonic_orders)) * stride]
+        scale = max(np.abs(spectrum).max(), 1e-300)
+        assert np.allclose(s.harmonics[name], expected, rtol=0, atol=1e-12 * scale)
+        assert abs(s.mean[name] - x.mean()) <= 1e-12 * scale
+        assert abs(s.amplitude[name] - abs(spectrum[s.sampled_periods])) <= 1e-12 * scale
+
+
 def _unstable_hbm_point(model, omegas, harmonics: int = 15):
     """The HBM (H = 15, Hill stability) point at the first omega whose
     solution from the branch is unstable."""

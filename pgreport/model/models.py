@@ -54,14 +54,18 @@ class Model:
     @cached_property
     def output_map(self) -> np.ndarray:
         """T: outputs = T q - output_excitation e(tau) (the system is immutable)."""
-        return np.asarray(self.system.output_map)
+        t = np.array(self.system.output_map)
+        t.flags.writeable = False  # shared by every caller
+        return t
 
     @cached_property
     def output_offset_at_phase0(self) -> np.ndarray:
         """The excitation part of the outputs at phase 0, output_excitation e(0):
         outputs at a Poincare section are T q - this."""
         e0 = np.array([e.excitation.value(0.0) for e in self.system.elements])
-        return np.asarray(self.system.output_excitation) @ e0
+        offset = np.asarray(self.system.output_excitation) @ e0
+        offset.flags.writeable = False  # shared by every caller
+        return offset
 
     @property
     def primary_output(self) -> str:

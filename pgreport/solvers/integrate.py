@@ -293,7 +293,14 @@ class SteadyState:
     motion: str = "unknown"
 
 
-@functools.lru_cache(maxsize=64)
+#: Samples x bins up to which the statistics take the few bins by a product
+#: with cached DFT columns (a 1-periodic window: 256 x 9) rather than an FFT,
+#: whose call costs more than the product there; beyond, the FFT is cheaper
+#: (a 32-period non-periodic window: 8192 samples x 257 bins, 34 MB of columns).
+_DFT_MAX_WORK = 8192
+
+
+@functools.lru_cache(maxsize=16)
 def _dft_columns(samples: int, bins: tuple[int, ...]) -> np.ndarray:
     """DFT columns exp(-2 pi i k n / N) / N for the bins k, doubled for
     k > 0 (one-sided amplitudes): a product with these is the few bins the
@@ -321,15 +328,17 @@ def _analyse(model: Model, r: Any, o: SteadyStateOptions) -> SteadyState:
     orders = np.arange(o.harmonics * base + 1) / base
     if ok:
         samples = outputs.shape[1]
-        bins = tuple(range(0, min(len(orders) * stride, samples // 2 + 1), stride))
-        # One-sided: 2 X_k / N, X_0 / N.  einsum, not @: BLAS would start
-        # its threads for this tiny product (measured: twice the CPU time).
-        phasors = np.einsum("on,nk->ok", outputs, _dft_columns(samples, bins))
+        bins = np.arange(0, min(len(orders) * stride, samples // 2 + 1), stride)
+        if samples * len(bins) <= _DFT_MAX_WORK:
+            # One-sided: 2 X_k / N, X_0 / N.  einsum, not @: BLAS would start
+            # its threads for this tiny product (measured: twice the CPU time).
+            phasors = np.einsum("on,nk->ok", outputs, _dft_columns(samples, tuple(bins.tolist())))
+        else:  # long windows (not periodic, P >= 4): the FFT is cheaper
+            phasors = np.fft.rfft(outputs, axis=1)[:, bins] * (2.0 / samples)
+            phasors[:, 0] /= 2.0
         mean = phasors[:, 0].real
-        fundamental = (phasors[:, bins.index(ps)] if ps in bins else
-                       np.einsum("on,n->o", outputs, _dft_columns(samples, (ps,))[:, 0])
-                       if ps <= samples // 2 else
-                       np.full(len(names), np.nan))
+        # ps = base * stride with base <= harmonics * base: always a bin.
+        fundamental = phasors[:, int(base)] if int(base) < len(bins) else np.full(len(names), np.nan)
         lo, hi = outputs.min(axis=1), outputs.max(axis=1)
     else:
         nan = np.full(len(names), np.nan)

@@ -217,6 +217,8 @@ void sample_steady_window(const System& system, double omega, int periods,
   };
   RkIntegrator integ(ode, o.stepper);
   double h = 0.0;
+  const int monodromy_periods = std::clamp(res.period_multiple, 1, periods);
+  Eigen::MatrixXd monodromy;
   for (period = 0; period < periods; ++period) {
     // Each period restarts at tau = 0 (the system is T-periodic), which keeps
     // tau small and the event times precise.
@@ -231,6 +233,11 @@ void sample_steady_window(const System& system, double omega, int periods,
     }
     y = integ.y();
     res.poincare.col(period + 1) = y.head(2 * n);
+    // The monodromy is the map over the orbit's own period (res.period_multiple
+    // excitation periods), not over a window of sample_repeats of them.
+    if (variational && period + 1 == monodromy_periods) {
+      monodromy = Eigen::Map<const Eigen::MatrixXd>(y.data() + 2 * n, 2 * n, 2 * n);
+    }
   }
   res.counters += integ.counters();
   res.rhs_seconds += ode.rhs_seconds();
@@ -239,8 +246,8 @@ void sample_steady_window(const System& system, double omega, int periods,
   res.deflections = std::move(w.deflections);
   res.events = ode.events();
   contact_statistics(system, o, w.mode_time, res);
-  if (variational && res.status == SteadyStatus::kPeriodic) {
-    res.monodromy = Eigen::Map<const Eigen::MatrixXd>(y.data() + 2 * n, 2 * n, 2 * n);
+  if (variational && res.status == SteadyStatus::kPeriodic && monodromy.size() > 0) {
+    res.monodromy = monodromy;
     res.floquet_multipliers = sorted_multipliers(res.monodromy);
   }
 }
@@ -364,7 +371,7 @@ bool transient_heads_to(const Transient& tr, int P, const Eigen::VectorXd& x,
          (predicted - actual).lpNorm<Eigen::Infinity>() <= 0.1 * actual.lpNorm<Eigen::Infinity>();
 }
 
-// Auto: shooting after transients of growing length (a quick 2 periods
+// Auto: shooting after transients of growing length (a quick one period
 // when the start is already nearly periodic, transient_periods, then
 // doubled; kAutoAttempts times at most, while Newton finds a stable orbit
 // the transient is not yet near), each time for P = 1, 2, 4, ... while the
@@ -375,8 +382,9 @@ constexpr int kAutoAttempts = 4;
 
 // A start already close to a periodic orbit (a sweep continuing from the
 // previous point's orbit) needs no long transient: after kQuickPeriods, a
-// period map that moves the state by less than kQuickMove of its size (the
-// distance transient_heads_to accepts) is shot from at once.  When that
+// period map that moves the state by less than kQuickMove of its size (as
+// far as transient_heads_to accepts the transient from the orbit) is shot
+// from at once.  When that
 // quick shot is not taken, auto goes on as from any start: the configured
 // transient, then longer ones.
 constexpr int kQuickPeriods = 1;
@@ -439,13 +447,18 @@ bool auto_shoot(const System& system, double omega, const SteadyStateOptions& o,
     // A stable P-orbit that repeats after d < P periods is shot again at d,
     // so that its multipliers and window are those of its own period.
     Eigen::VectorXd guess = tr.state();
+    note = "; shooting: " + std::to_string(kMaxShotsPerAttempt) +
+           " Newton solves (period doubling, re-shots) without an orbit to accept";
     for (int P = 1, shots = 0; shots < kMaxShotsPerAttempt; ++shots) {
       const NewtonOutcome nw = shoot_newton(system, omega, guess, P, o);
       add_newton(nw, res);
       shot = res;
       // Auto decides on stability: the orbit's own multipliers.
       if (nw.converged) take_orbit(system, omega, o, nw, P, shot, true);
-      if (nw.converged) res.counters = shot.counters;  // Newton + its window
+      if (nw.converged) {  // Newton + its window
+        res.counters = shot.counters;
+        res.rhs_seconds = shot.rhs_seconds;
+      }
       const bool known = shot.floquet_multipliers.size() > 0;
       if (nw.converged && known && shot.stable && P > 1) {
         const int d = repeat_period(shot, P, o.shooting.tol);
@@ -491,6 +504,7 @@ bool auto_shoot(const System& system, double omega, const SteadyStateOptions& o,
     // not (it may go to another attractor) gets a new shot at `next`.
     while (stable_elsewhere && tr.done() < next) {
       found = tr.run(tr.done() + 1, res.residual);
+      if (found > 0) note.clear();  // the transient settled first: no shooting to report
       if (found > 0 || tr.failed()) return false;
       if (transient_heads_to(tr, orbit_period, orbit_start, shot.monodromy)) return accept();
     }

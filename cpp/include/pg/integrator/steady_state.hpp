@@ -141,7 +141,8 @@ std::vector<SteadyStateResult> sweep(const System& system,
 
 // Samples the window of res (res.start_state, res.status set by the caller)
 // over `periods`: outputs, deflections, Poincare section, contact statistics
-// and, if `variational`, the monodromy and Floquet multipliers.
+// and, if `variational`, the monodromy over res.period_multiple periods
+// (also when sample_repeats makes the window longer) and its multipliers.
 void sample_steady_window(const System& system, double omega, int periods,
                           const SteadyStateOptions& options, bool variational,
                           SteadyStateResult& res);
