@@ -118,6 +118,24 @@ def test_auto_waits_for_the_transient_instead_of_shooting_again() -> None:
     assert _rel(au.amplitude, tr.amplitude) <= 1e-6
 
 
+def test_shooting_multipliers_are_the_orbits_own_from_a_far_guess() -> None:
+    # From the orbit of a neighbouring frequency (0.5563: stable, mu -0.85)
+    # Newton-chord reaches the 1-periodic orbit at 0.5648 (flip-unstable, mu
+    # -1.27) with the Jacobian of its first iterate; the multipliers and
+    # `stable` must be those of the orbit reached, as a fresh monodromy
+    # integrated on it at tight tolerances says.
+    g = pg.GearPairModel()
+    grid = np.linspace(0.3, 2.0, 200)
+    before = integrate.sweep(g, grid[26:31], "up").points[-1]  # the branch the sweep is on
+    assert before.periodic and before.period_multiple == 1
+    sh = shooting.solve(g, float(grid[31]), guess=before.start_state)
+    ref = shooting.solve(g, float(grid[31]), guess=sh.start_state, **TIGHT)
+    assert sh.status == "periodic" and sh.jacobian_evaluations < sh.newton_iterations + 1
+    assert sh.stable is False and ref.stable is False
+    assert np.allclose(sh.floquet_multipliers, ref.floquet_multipliers, rtol=0, atol=1e-6)
+    assert ref.floquet_multipliers[0].real < -1.0
+
+
 @pytest.mark.parametrize("method", ["auto", "transient"])
 def test_multipliers_are_the_orbits_own_with_sample_repeats(method: str) -> None:
     # A window of sample_repeats periods must not make the monodromy that of

@@ -78,7 +78,9 @@ def solve(model: Model, omega: float, guess: Any = None, period_multiple: int = 
     (:func:`pgreport.hbm.solve`, or a raw ``z`` row of an HBM branch).  ``period_multiple`` P: the orbit repeats
     after P excitation periods.  Options and keyword overrides as
     :func:`pgreport.integrate.steady_state` (``tol=1e-10`` goes to the
-    Newton iteration, ``floquet=True`` recomputes the monodromy on the orbit).
+    Newton iteration).  The monodromy, the multipliers and ``stable`` are
+    the orbit's own (the window integrates the variational equations), not
+    those of the last Newton Jacobian, evaluated chord steps away.
     """
     o = _options(options, overrides)
     _check_number("omega", omega)

@@ -602,7 +602,7 @@ SteadyStateResult shooting(const System& system, double omega, const SteadyState
   const NewtonOutcome nw = shoot_newton(system, omega, x0, period_multiple, o);
   add_newton(nw, res);
   if (nw.converged) {
-    take_orbit(system, omega, o, nw, period_multiple, res);
+    take_orbit(system, omega, o, nw, period_multiple, res, true);  // stable from its own multipliers
     res.message = "shooting: " + nw.message;
     if (res.status == SteadyStatus::kPeriodic) add_lyapunov(system, omega, o, res);
   } else {

@@ -49,8 +49,9 @@ NewtonOutcome shoot_newton(const System& system, double omega, const Eigen::Vect
 
 // A periodic orbit by shooting, in the shape of steady_state(): guess empty
 // means options.shooting.transient_periods of transient from the static
-// state.  Converged: status kPeriodic (stable or not: see `stable`), the
-// window sampled over period_multiple * sample_repeats periods.  Otherwise
+// state.  Converged: status kPeriodic (stable or not: see `stable`, from
+// the orbit's own monodromy, integrated over its window), the window
+// sampled over period_multiple * sample_repeats periods.  Otherwise
 // status kFailed with the reason.  Throws std::invalid_argument on bad
 // options or sizes only.
 SteadyStateResult shooting(const System& system, double omega,
