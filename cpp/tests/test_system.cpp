@@ -140,6 +140,10 @@ TEST(LinearAnalysis, StaticSolutionOfGearPairSitsBeyondTheGap) {
 }  // namespace
 }  // namespace pg
 
+#include <limits>
+
+#include <unsupported/Eigen/MatrixFunctions>
+
 #include "pg/system/numerics.hpp"
 #include "pg/system/regimes.hpp"
 
@@ -168,6 +172,34 @@ TEST(Numerics, IllinoisRootAndMultiplierOrder) {
   const Eigen::VectorXcd mu = sorted_multipliers(m);
   EXPECT_DOUBLE_EQ(mu[0].real(), -2.0);
   EXPECT_DOUBLE_EQ(mu[2].real(), 0.1);
+}
+
+// MatrixExponential against Eigen's Pade exp (an independent algorithm,
+// Higham 2005) from tiny to large norms (0 to 8 squarings) and sizes 2 to
+// 36: within 1e-13 relative (each is accurate to ~1e-15 times the
+// condition of the squaring).
+TEST(Numerics, MatrixExponentialMatchesPade) {
+  MatrixExponential expm;
+  Eigen::MatrixXd out;
+  for (int size : {2, 16, 36}) {
+    const Eigen::MatrixXd a = Eigen::MatrixXd::Random(size, size);
+    for (double norm : {1e-3, 0.2, 0.3, 1.0, 5.0, 60.0}) {
+      const Eigen::MatrixXd x = a * (norm / a.cwiseAbs().colwise().sum().maxCoeff());
+      const Eigen::MatrixXd ref = x.exp();
+      expm(x, out);
+      EXPECT_LT((out - ref).norm(), 1e-13 * ref.norm()) << "size " << size << ", norm " << norm;
+    }
+  }
+  // A pure rotation: exp([[0, -w], [w, 0]]) in closed form.
+  Eigen::MatrixXd rot(2, 2);
+  rot << 0.0, -2.5, 2.5, 0.0;
+  expm(rot, out);
+  EXPECT_NEAR(out(0, 0), std::cos(2.5), 1e-14);
+  EXPECT_NEAR(out(1, 0), std::sin(2.5), 1e-14);
+  Eigen::MatrixXd bad = Eigen::MatrixXd::Zero(3, 3);
+  bad(1, 2) = std::numeric_limits<double>::infinity();
+  expm(bad, out);
+  EXPECT_TRUE(out.array().isNaN().all());
 }
 
 }  // namespace

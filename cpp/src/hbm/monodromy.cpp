@@ -6,7 +6,7 @@
 // each piece has one contact state, and, with stiffness ripple, at uniform
 // sample phases; on a piece the smooth part (the ripple k_j(theta)) is
 // integrated by the fourth-order Magnus method with two Gauss points
-// (Iserles & Norsett 1999), exp by Pade scaling and squaring.  Holding the
+// (Iserles & Norsett 1999), exp by scaling and squaring (MatrixExponential).  Holding the
 // contact stiffness per uniform sample instead is first order in the sample
 // step at every contact change: ~2e-2 in the multiplier at 512 samples,
 // enough to flag a period doubling on the wrong side of a branch point.
@@ -15,7 +15,6 @@
 #include <vector>
 
 #include <Eigen/Dense>
-#include <unsupported/Eigen/MatrixFunctions>
 
 #include "level_crossings.hpp"
 #include "pg/hbm/hbm.hpp"
@@ -56,11 +55,13 @@ Eigen::MatrixXd propagate(const System& system, double period, const std::vector
            u.damper == v.damper;
   };
   Eigen::MatrixXd phi = Eigen::MatrixXd::Identity(2 * n, 2 * n);
-  Eigen::MatrixXd x = Eigen::MatrixXd::Zero(2 * n, 2 * n), b[2];
+  // Buffers of the loop, allocated once: a point takes a few hundred pieces.
+  Eigen::MatrixXd x = Eigen::MatrixXd::Zero(2 * n, 2 * n), b[2], D, db, step, product;
+  MatrixExponential expm;
   for (size_t p = 0; p < pieces.size();) {
     const Piece& pc = pieces[p];
     const Piece& prev = pieces[p == 0 ? pieces.size() - 1 : p - 1];
-    Eigen::MatrixXd D = D0;
+    D = D0;
     for (int j = 0; j < m; ++j) {
       if (pc.damper[j] != 0.0) D.noalias() += (pc.damper[j] * minv_g.col(j)) * G.col(j).transpose();
       const double jump = pc.damper[j] - prev.damper[j];
@@ -79,17 +80,23 @@ Eigen::MatrixXd propagate(const System& system, double period, const std::vector
     // Fourth-order Magnus: X = h/2 (A1 + A2) + sqrt(3) h^2 / 12 [A2, A1]
     // with A_g = [[0, I], [B_g, D]], so [A2, A1] = [[B1 - B2, 0],
     // [D (B1 - B2), B2 - B1]].
-    const Eigen::MatrixXd db = (std::sqrt(3.0) / 12.0) * h * h * (b[0] - b[1]);
+    db = (std::sqrt(3.0) / 12.0) * h * h * (b[0] - b[1]);
     x.topLeftCorner(n, n) = db;
     x.topRightCorner(n, n) = h * Eigen::MatrixXd::Identity(n, n);
     x.bottomLeftCorner(n, n) = 0.5 * h * (b[0] + b[1]) + D * db;
     x.bottomRightCorner(n, n) = h * D - db;
-    Eigen::MatrixXd step = x.exp();  // Pade with scaling and squaring (Higham 2005)
+    expm(x, step);
     size_t run = 1;
     while (p + run < pieces.size() && same(pc, pieces[p + run])) ++run;
     for (size_t r = run; r > 0; r >>= 1) {
-      if (r & 1) phi = step * phi;
-      if (r > 1) step = step * step;
+      if (r & 1) {
+        product.noalias() = step * phi;
+        phi.swap(product);
+      }
+      if (r > 1) {
+        product.noalias() = step * step;
+        step.swap(product);
+      }
     }
     p += run;
   }
