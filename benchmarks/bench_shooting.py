@@ -50,18 +50,6 @@ def _best(fn, repeats=3, budget=0.3, most=50):
     return best, out
 
 
-def _best_cpu(fn, repeats=3):
-    """Best wall and best CPU time (process_time: what a loaded machine's
-    other jobs do not inflate) over the repeats."""
-    wall, cpu, out = math.inf, math.inf, None
-    for _ in range(repeats):
-        t0, c0 = time.perf_counter(), time.process_time()
-        out = fn()
-        wall = min(wall, time.perf_counter() - t0)
-        cpu = min(cpu, time.process_time() - c0)
-    return wall, cpu, out
-
-
 def _err(a, ref, names):
     scale = max(abs(ref[n]) for n in names)
     return max(abs(a[n] - ref[n]) for n in names) / scale

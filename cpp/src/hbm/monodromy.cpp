@@ -6,10 +6,11 @@
 // each piece has one contact state, and, with stiffness ripple, at uniform
 // sample phases; on a piece the smooth part (the ripple k_j(theta)) is
 // integrated by the fourth-order Magnus method with two Gauss points
-// (Iserles & Norsett 1999), exp by scaling and squaring (MatrixExponential).  Holding the
-// contact stiffness per uniform sample instead is first order in the sample
-// step at every contact change: ~2e-2 in the multiplier at 512 samples,
-// enough to flag a period doubling on the wrong side of a branch point.
+// (Iserles & Norsett 1999), exp by scaling and squaring (MatrixExponential).
+// Holding the contact stiffness per uniform sample instead is first order
+// in the sample step at every contact change: ~2e-2 in the multiplier at
+// 512 samples, enough to flag a period doubling on the wrong side of a
+// branch point.
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -83,7 +84,8 @@ Eigen::MatrixXd propagate(const System& system, double period, const std::vector
     db = (std::sqrt(3.0) / 12.0) * h * h * (b[0] - b[1]);
     x.topLeftCorner(n, n) = db;
     x.topRightCorner(n, n) = h * Eigen::MatrixXd::Identity(n, n);
-    x.bottomLeftCorner(n, n) = 0.5 * h * (b[0] + b[1]) + D * db;
+    x.bottomLeftCorner(n, n).noalias() = D * db;  // into the block: no temporary per piece
+    x.bottomLeftCorner(n, n) += 0.5 * h * (b[0] + b[1]);
     x.bottomRightCorner(n, n) = h * D - db;
     expm(x, step);
     size_t run = 1;

@@ -319,27 +319,19 @@ Eigen::VectorXd start_or_static(const System& system, const Eigen::VectorXd& y0)
 }
 
 // A converged Newton outcome as the periodic orbit of res: window, stability.
-// `exact_multipliers`: the window integrates the variational equations too,
-// so that the multipliers are those of the orbit itself, not of the last
-// Newton Jacobian (evaluated chord steps away: from a start near another
-// orbit, e.g. a sweep's previous one, they can call an unstable orbit stable).
+// The window integrates the variational equations too, so that the
+// multipliers are the orbit's own, not those of the last Newton Jacobian:
+// evaluated chord steps away (from a start near another orbit, e.g. a
+// sweep's previous one), they can call an unstable orbit stable.
 void take_orbit(const System& system, double omega, const SteadyStateOptions& o,
-                const NewtonOutcome& nw, int P, SteadyStateResult& res,
-                bool exact_multipliers = false) {
+                const NewtonOutcome& nw, int P, SteadyStateResult& res) {
   res.status = SteadyStatus::kPeriodic;
   res.method_used = SteadyMethod::kShooting;
   res.period_multiple = P;
   res.residual = nw.residual;
   res.start_state = nw.x;
   res.sampled_periods = P * o.sample_repeats;
-  // Without the variational window the multipliers are the last Newton
-  // Jacobian's (at an iterate chord steps from the orbit).
-  sample_steady_window(system, omega, res.sampled_periods, o, o.floquet || exact_multipliers, res);
-  if (res.status == SteadyStatus::kPeriodic && res.monodromy.size() == 0 &&
-      nw.monodromy.size() > 0) {
-    res.monodromy = nw.monodromy;
-    res.floquet_multipliers = sorted_multipliers(nw.monodromy);
-  }
+  sample_steady_window(system, omega, res.sampled_periods, o, true, res);
   res.stable = res.floquet_multipliers.size() > 0 &&
                std::abs(res.floquet_multipliers[0]) <= 1.0 + o.shooting.stable_tol;
 }
@@ -384,9 +376,8 @@ constexpr int kAutoAttempts = 4;
 // previous point's orbit) needs no long transient: after kQuickPeriods, a
 // period map that moves the state by less than kQuickMove of its size (as
 // far as transient_heads_to accepts the transient from the orbit) is shot
-// from at once.  When that
-// quick shot is not taken, auto goes on as from any start: the configured
-// transient, then longer ones.
+// from at once.  When that quick shot is not taken, auto goes on as from
+// any start: the configured transient, then longer ones.
 constexpr int kQuickPeriods = 1;
 constexpr double kQuickMove = 0.05;
 
@@ -411,6 +402,86 @@ bool near_periodic(const Transient& tr) {
   return (tr.state() - tr.previous()).lpNorm<Eigen::Infinity>() <= kQuickMove * scale;
 }
 
+// The orbit Newton found last: its period multiple, start and message.
+struct ShotOrbit {
+  int period = 1;
+  Eigen::VectorXd start;
+  std::string message;
+};
+
+enum class ShotVerdict {
+  kAccepted,         // stable, and the transient heads to it: `shot` is the result
+  kStableElsewhere,  // stable, the transient not near it yet
+  kRejected,         // Newton failed, or the orbit is unstable
+};
+
+// The shots of one transient length: P = 1 first; an orbit unstable by a
+// flip (real multiplier < -1) is where a period-doubled orbit is born, so
+// P = 2, 4, ... are shot next.  A stable P-orbit that repeats after d < P
+// periods is shot again at d, so that its multipliers and window are those
+// of its own period.  res gathers the counters spent, `note` says why an
+// orbit was not accepted.
+ShotVerdict shoot_periods(const System& system, double omega, const SteadyStateOptions& o,
+                          const Transient& tr, SteadyStateResult& res, SteadyStateResult& shot,
+                          ShotOrbit& orbit, std::string& note) {
+  Eigen::VectorXd guess = tr.state();
+  note = "; shooting: " + std::to_string(kMaxShotsPerAttempt) +
+         " Newton solves (period doubling, re-shots) without an orbit to accept";
+  for (int P = 1, shots = 0; shots < kMaxShotsPerAttempt; ++shots) {
+    const NewtonOutcome nw = shoot_newton(system, omega, guess, P, o);
+    add_newton(nw, res);
+    shot = res;
+    if (nw.converged) {
+      take_orbit(system, omega, o, nw, P, shot);
+      res.counters = shot.counters;  // Newton + its window
+      res.rhs_seconds = shot.rhs_seconds;
+    }
+    const bool known = shot.floquet_multipliers.size() > 0;
+    if (nw.converged && known && shot.stable && P > 1) {
+      const int d = repeat_period(shot, P, o.shooting.tol);
+      if (d < P) {
+        P = d;
+        guess = nw.x;
+        continue;
+      }
+    }
+    orbit = ShotOrbit{P, nw.x, nw.message};
+    if (nw.converged && shot.stable && transient_heads_to(tr, P, nw.x, shot.monodromy)) {
+      return ShotVerdict::kAccepted;
+    }
+    const bool flip = nw.converged && known && !shot.stable &&
+                      std::abs(shot.floquet_multipliers[0].imag()) <= 1e-9 &&
+                      shot.floquet_multipliers[0].real() < -1.0;
+    if (flip && 2 * P <= o.max_period_multiple && 2 * P <= tr.done()) {
+      P *= 2;
+      guess = tr.state();
+      continue;
+    }
+    note = !nw.converged ? "; shooting failed: " + nw.message
+           : !known      ? "; shooting orbit not sampled: " + shot.message
+           : !shot.stable ? "; shooting found an unstable orbit (max |mu| = " +
+                                std::to_string(std::abs(shot.floquet_multipliers[0])) + ")"
+                          : "; shooting found a stable orbit the transient does not yet approach";
+    if (P > 1) note += " (period " + std::to_string(P) + ")";
+    return nw.converged && known && shot.stable ? ShotVerdict::kStableElsewhere : ShotVerdict::kRejected;
+  }
+  return ShotVerdict::kRejected;
+}
+
+// `shot` as auto's result: the transient's counters and a message added.
+bool accept_orbit(const System& system, double omega, const SteadyStateOptions& o, const Transient& tr,
+                  const ShotOrbit& orbit, SteadyStateResult& shot) {
+  shot.counters += tr.counters();
+  shot.rhs_seconds += tr.rhs_seconds();
+  shot.transient_periods = tr.done();
+  shot.message = "periodic" +
+                 (orbit.period > 1 ? " with " + std::to_string(orbit.period) + " excitation periods" : "") +
+                 " (shooting: " + orbit.message + ") after " + std::to_string(tr.done()) +
+                 " transient periods";
+  add_lyapunov(system, omega, o, shot);
+  return true;
+}
+
 bool auto_shoot(const System& system, double omega, const SteadyStateOptions& o, Transient& tr,
                 int& found, SteadyStateResult& res, SteadyStateResult& shot, std::string& note) {
   const int full = std::min(o.shooting.transient_periods, o.max_transient_periods);
@@ -422,79 +493,19 @@ bool auto_shoot(const System& system, double omega, const SteadyStateOptions& o,
     quick = near_periodic(tr);
     if (quick) length = kQuickPeriods;
   }
-  // The orbit Newton found: its period, start and Newton message.
-  int orbit_period = 1;
-  Eigen::VectorXd orbit_start;
-  std::string orbit_message;
-  const auto accept = [&]() {
-    shot.counters += tr.counters();
-    shot.rhs_seconds += tr.rhs_seconds();
-    shot.transient_periods = tr.done();
-    shot.message = "periodic" +
-                   (orbit_period > 1 ? " with " + std::to_string(orbit_period) + " excitation periods" : "") +
-                   " (shooting: " + orbit_message + ") after " + std::to_string(tr.done()) +
-                   " transient periods";
-    add_lyapunov(system, omega, o, shot);
-    return true;
-  };
+  ShotOrbit orbit;
   for (int attempt = 0; attempt < kAutoAttempts; ++attempt) {
     length = std::min(length, o.max_transient_periods);
     found = tr.run(length, res.residual);
     if (found > 0 || tr.failed()) return false;
-    bool stable_elsewhere = false;  // Newton's orbit is stable, the transient not near it
-    // P = 1 first; an orbit unstable by a flip (real multiplier < -1) is
-    // where a period-doubled orbit is born, so P = 2, 4, ... are shot next.
-    // A stable P-orbit that repeats after d < P periods is shot again at d,
-    // so that its multipliers and window are those of its own period.
-    Eigen::VectorXd guess = tr.state();
-    note = "; shooting: " + std::to_string(kMaxShotsPerAttempt) +
-           " Newton solves (period doubling, re-shots) without an orbit to accept";
-    for (int P = 1, shots = 0; shots < kMaxShotsPerAttempt; ++shots) {
-      const NewtonOutcome nw = shoot_newton(system, omega, guess, P, o);
-      add_newton(nw, res);
-      shot = res;
-      // Auto decides on stability: the orbit's own multipliers.
-      if (nw.converged) take_orbit(system, omega, o, nw, P, shot, true);
-      if (nw.converged) {  // Newton + its window
-        res.counters = shot.counters;
-        res.rhs_seconds = shot.rhs_seconds;
-      }
-      const bool known = shot.floquet_multipliers.size() > 0;
-      if (nw.converged && known && shot.stable && P > 1) {
-        const int d = repeat_period(shot, P, o.shooting.tol);
-        if (d < P) {
-          P = d;
-          guess = nw.x;
-          continue;
-        }
-      }
-      orbit_period = P;
-      orbit_start = nw.x;
-      orbit_message = nw.message;
-      if (nw.converged && shot.stable && transient_heads_to(tr, P, nw.x, shot.monodromy)) return accept();
-      const bool flip = nw.converged && known && !shot.stable &&
-                        std::abs(shot.floquet_multipliers[0].imag()) <= 1e-9 &&
-                        shot.floquet_multipliers[0].real() < -1.0;
-      if (flip && 2 * P <= o.max_period_multiple && 2 * P <= tr.done()) {
-        P *= 2;
-        guess = tr.state();
-        continue;
-      }
-      note = !nw.converged ? "; shooting failed: " + nw.message
-             : !known      ? "; shooting orbit not sampled: " + shot.message
-             : !shot.stable ? "; shooting found an unstable orbit (max |mu| = " +
-                                  std::to_string(std::abs(shot.floquet_multipliers[0])) + ")"
-                            : "; shooting found a stable orbit the transient does not yet approach";
-      if (P > 1) note += " (period " + std::to_string(P) + ")";
-      stable_elsewhere = nw.converged && known && shot.stable;
-      break;
-    }
+    const ShotVerdict verdict = shoot_periods(system, omega, o, tr, res, shot, orbit, note);
+    if (verdict == ShotVerdict::kAccepted) return accept_orbit(system, omega, o, tr, orbit, shot);
+    const bool stable_elsewhere = verdict == ShotVerdict::kStableElsewhere;
     // Only a stable orbit the transient is not yet near is worth a longer
     // transient; a failed Newton or an unstable orbit (the motion is then
     // not this orbit) is left to the transient, unless this was the quick
     // shot: then the configured transient comes first.
-    const bool retry = quick || stable_elsewhere;
-    if (!retry || length >= o.max_transient_periods) return false;
+    if (!(quick || stable_elsewhere) || length >= o.max_transient_periods) return false;
     const int next = std::min(quick ? std::max(full, 2 * length) : std::max(2 * length, length + 8),
                               o.max_transient_periods);
     quick = false;
@@ -506,7 +517,9 @@ bool auto_shoot(const System& system, double omega, const SteadyStateOptions& o,
       found = tr.run(tr.done() + 1, res.residual);
       if (found > 0) note.clear();  // the transient settled first: no shooting to report
       if (found > 0 || tr.failed()) return false;
-      if (transient_heads_to(tr, orbit_period, orbit_start, shot.monodromy)) return accept();
+      if (transient_heads_to(tr, orbit.period, orbit.start, shot.monodromy)) {
+        return accept_orbit(system, omega, o, tr, orbit, shot);
+      }
     }
     length = next;
   }
@@ -602,7 +615,7 @@ SteadyStateResult shooting(const System& system, double omega, const SteadyState
   const NewtonOutcome nw = shoot_newton(system, omega, x0, period_multiple, o);
   add_newton(nw, res);
   if (nw.converged) {
-    take_orbit(system, omega, o, nw, period_multiple, res, true);  // stable from its own multipliers
+    take_orbit(system, omega, o, nw, period_multiple, res);
     res.message = "shooting: " + nw.message;
     if (res.status == SteadyStatus::kPeriodic) add_lyapunov(system, omega, o, res);
   } else {

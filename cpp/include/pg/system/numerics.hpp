@@ -36,8 +36,8 @@ Eigen::VectorXcd sorted_multipliers(const Eigen::MatrixXd& monodromy);
 // Scaling and squaring of the degree-10 Taylor polynomial, evaluated in
 // Paterson-Stockmeyer form (5 products), with X / 2^s scaled to
 // ||.||_1 <= 1/4: truncation (1/4)^11 / 11! = 6e-15 relative.  Workspace
-// kept between calls; measured 1.5-2x faster than Eigen's Pade exp() on
-// 16 x 16, whose generic set-up dominates at that size.
+// kept between calls.  Against Eigen's Pade exp(): the planetary
+// monodromy's stability 17-19 % faster (16 x 16 pieces).
 class MatrixExponential {
  public:
   // out = exp(x); a non-finite x gives NaN.
