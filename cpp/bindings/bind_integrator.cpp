@@ -68,6 +68,7 @@ void register_integrator(py::module_& m) {
       .def_readwrite("lyapunov", &SteadyStateOptions::lyapunov)
       .def_readwrite("lyapunov_periods", &SteadyStateOptions::lyapunov_periods)
       .def_readwrite("lyapunov_warmup", &SteadyStateOptions::lyapunov_warmup)
+      .def_readwrite("harmonics", &SteadyStateOptions::harmonics)
       .def("validate", &SteadyStateOptions::validate);
 
   py::class_<IntegrationCounters>(m, "IntegrationCounters")
@@ -97,6 +98,10 @@ void register_integrator(py::module_& m) {
       .def_readonly("outputs", &R::outputs)
       .def_readonly("deflections", &R::deflections)
       .def_readonly("poincare", &R::poincare)
+      .def_readonly("output_min", &R::output_min)
+      .def_readonly("output_max", &R::output_max)
+      .def_readonly("output_phasors", &R::output_phasors)
+      .def_readonly("output_orders", &R::output_orders)
       .def_readonly("contact_fraction", &R::contact_fraction)
       .def_readonly("back_contact_fraction", &R::back_contact_fraction)
       .def_readonly("gap_fraction", &R::gap_fraction)

@@ -114,7 +114,7 @@ class ShootingOptions:
 @dataclass(frozen=True)
 class SteadyStateOptions:
     """Mirror of C++ ``pg::SteadyStateOptions`` plus Python-side analysis
-    settings (``harmonics``, ``time_series``, ``jump_threshold``).
+    settings (``time_series``, ``jump_threshold``).
 
     Convergence: after each excitation period k the return gap
     |y_k - y_{k-P}|_inf / |y_k|_inf is extrapolated geometrically to the
@@ -126,8 +126,9 @@ class SteadyStateOptions:
 
     ``method``: "transient" (the above), "shooting" (Newton on the period map
     from a short transient, ``shooting``), or "auto" (short transient, then
-    shooting: after one period when the start is already nearly periodic, as
-    in a sweep, else after ``transient_periods``; P = 2, 4, ... when the
+    shooting: as soon as one period moves the state by less than 5 % (after
+    one period from a sweep's previous orbit, after 2-10 from rest on a
+    well damped orbit), at the latest after ``transient_periods``; P = 2, 4, ... when the
     orbit found is unstable by a flip; a stable orbit is taken once the
     transient is near it, judged with the orbit's own multipliers; the full
     transient if Newton fails or finds an unstable orbit).
@@ -153,14 +154,14 @@ class SteadyStateOptions:
     lyapunov: bool = True
     lyapunov_periods: int = 400
     lyapunov_warmup: int = 40
-    #: Harmonics of Omega reported (Python side).
+    #: Harmonics of Omega reported (``SteadyState.harmonics``).
     harmonics: int = 8
     #: Keep the resampled time series in the result.
     time_series: bool = False
     #: A sweep jump: |dA| > jump_threshold * max|A| and > 3x both neighbours' |dA|.
     jump_threshold: float = 0.1
 
-    _PYTHON_ONLY = ("harmonics", "time_series", "jump_threshold")
+    _PYTHON_ONLY = ("time_series", "jump_threshold")
 
     def __post_init__(self) -> None:
         if not isinstance(self.stepper, StepperOptions):
@@ -293,26 +294,6 @@ class SteadyState:
     motion: str = "unknown"
 
 
-#: Samples x bins up to which the statistics take the few bins by a product
-#: with cached DFT columns (a 1-periodic window: 256 x 9) rather than an FFT,
-#: whose call costs more than the product there; beyond, the FFT is cheaper
-#: (a 32-period non-periodic window: 8192 samples x 257 bins, 34 MB of columns).
-_DFT_MAX_WORK = 8192
-
-
-@functools.lru_cache(maxsize=16)
-def _dft_columns(samples: int, bins: tuple[int, ...]) -> np.ndarray:
-    """DFT columns exp(-2 pi i k n / N) / N for the bins k, doubled for
-    k > 0 (one-sided amplitudes): a product with these is the few bins the
-    statistics need, far cheaper than an FFT call on a window this short."""
-    n = np.arange(samples)[:, None]
-    k = np.asarray(bins)[None, :]
-    w = np.exp(-2j * np.pi * ((n * k) % samples) / samples) / samples
-    w[:, k[0] > 0] *= 2.0
-    w.flags.writeable = False  # shared by every call with these bins
-    return w
-
-
 def _analyse(model: Model, r: Any, o: SteadyStateOptions) -> SteadyState:
     """Named statistics of one C++ SteadyStateResult.  Called once a point of
     every sweep: kept to few numpy calls (each costs microseconds)."""
@@ -320,27 +301,17 @@ def _analyse(model: Model, r: Any, o: SteadyStateOptions) -> SteadyState:
     outputs = np.asarray(r.outputs)
     status = r.status
     periodic = status == "periodic"
-    ps = max(int(r.sampled_periods), 1)
-    base = int(r.period_multiple) if periodic else ps  # base frequency Omega / base
-    stride = ps // base
-    # A NaN or an infinity anywhere makes the sum non-finite: one reduction.
-    ok = outputs.shape[1] > 0 and status != "failed" and math.isfinite(float(outputs.sum()))
-    orders = np.arange(o.harmonics * base + 1) / base
-    if ok:
-        samples = outputs.shape[1]
-        bins = np.arange(0, min(len(orders) * stride, samples // 2 + 1), stride)
-        if samples * len(bins) <= _DFT_MAX_WORK:
-            # One-sided: 2 X_k / N, X_0 / N.  einsum, not @: BLAS would start
-            # its threads for this tiny product (measured: twice the CPU time).
-            phasors = np.einsum("on,nk->ok", outputs, _dft_columns(samples, tuple(bins.tolist())))
-        else:  # long windows (not periodic, P >= 4): the FFT is cheaper
-            phasors = np.fft.rfft(outputs, axis=1)[:, bins] * (2.0 / samples)
-            phasors[:, 0] /= 2.0
+    base = int(r.period_multiple) if periodic else max(int(r.sampled_periods), 1)  # Omega / base
+    # The C++ window's statistics (pg::SteadyStateResult::output_*): empty
+    # when the window failed or is not finite.
+    phasors = np.asarray(r.output_phasors)
+    if phasors.size:
+        orders = np.asarray(r.output_orders)
         mean = phasors[:, 0].real
-        # ps = base * stride with base <= harmonics * base: always a bin.
-        fundamental = phasors[:, int(base)] if int(base) < len(bins) else np.full(len(names), np.nan)
-        lo, hi = outputs.min(axis=1), outputs.max(axis=1)
+        fundamental = phasors[:, base] if base < len(orders) else np.full(len(names), np.nan + 0j)
+        lo, hi = np.asarray(r.output_min), np.asarray(r.output_max)
     else:
+        orders = np.arange(o.harmonics * base + 1) / base
         nan = np.full(len(names), np.nan)
         phasors = np.full((len(names), len(orders)), np.nan + 0j)
         fundamental, lo, hi, mean = nan + 0j, nan, nan, nan
@@ -431,6 +402,14 @@ def _with_overrides(base: SteadyStateOptions, overrides: tuple[tuple[str, str, A
     return base.with_overrides(**{k: v for k, _, v in overrides})
 
 
+@functools.lru_cache(maxsize=64)
+def _core_options(o: SteadyStateOptions) -> _core.SteadyStateOptions:
+    """o in the C++ core's type, converted once per options value (each
+    conversion sets some 40 fields: 40-100 us, a third of a gear-pair
+    point's Python time).  The core takes it by const reference."""
+    return o.to_core()
+
+
 def _initial(model: Model, y0: np.ndarray | None) -> np.ndarray:
     if y0 is None:
         return np.zeros(0)
@@ -454,7 +433,7 @@ def steady_state(model: Model, omega: float, options: SteadyStateOptions | None 
     _check_number("omega", omega)
     if not (math.isfinite(omega) and omega > 0):
         raise ParameterError("omega", f"must be finite and > 0 (got {omega!r})")
-    r = _core.steady_state(model.system, float(omega), o.to_core(), _initial(model, y0))
+    r = _core.steady_state(model.system, float(omega), _core_options(o), _initial(model, y0))
     return _analyse(model, r, o)
 
 

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <complex>
 #include <stdexcept>
 
 #include <Eigen/Eigenvalues>
+#include <unsupported/Eigen/FFT>
 
 #include "pg/integrator/lyapunov.hpp"
 #include "pg/integrator/shooting.hpp"
@@ -115,6 +117,37 @@ void contact_statistics(const System& system, const SteadyStateOptions& o,
     const bool back = res.back_contact_fraction[j] > 0.0 || res.events.back_collision[j] > 0;
     res.regime[j] = static_cast<int>(classify_impact(enters, back));
   }
+}
+
+// res.output_min/max/phasors/orders of a window of `periods` periods: one
+// real FFT per output, its bins k * stride taken (stride = the window's
+// repeats of the base period).  In C++ rather than numpy because it runs
+// once a sweep point, right after the window: numpy's calls there cost as
+// much as a gear-pair orbit.
+void output_statistics(const SteadyStateOptions& o, int periods, SteadyStateResult& res) {
+  const Eigen::Index samples = res.outputs.cols();
+  if (samples == 0 || res.status == SteadyStatus::kFailed || !res.outputs.allFinite()) return;
+  const int sampled = std::max(periods, 1);
+  const int base = res.status == SteadyStatus::kPeriodic ? std::max(res.period_multiple, 1) : sampled;
+  const int stride = std::max(sampled / base, 1);
+  const Eigen::Index bins =
+      std::min<Eigen::Index>(static_cast<Eigen::Index>(o.harmonics) * base + 1, samples / 2 / stride + 1);
+  thread_local Eigen::FFT<double> fft;  // keeps its plan per length
+  fft.SetFlag(Eigen::FFT<double>::HalfSpectrum);
+  std::vector<double> row(static_cast<size_t>(samples));
+  std::vector<std::complex<double>> spectrum;
+  const Eigen::Index m = res.outputs.rows();
+  res.output_phasors.resize(m, bins);
+  for (Eigen::Index i = 0; i < m; ++i) {
+    for (Eigen::Index n = 0; n < samples; ++n) row[static_cast<size_t>(n)] = res.outputs(i, n);
+    fft.fwd(spectrum, row);
+    for (Eigen::Index b = 0; b < bins; ++b) {
+      res.output_phasors(i, b) = spectrum[static_cast<size_t>(b * stride)] * ((b == 0 ? 1.0 : 2.0) / samples);
+    }
+  }
+  res.output_min = res.outputs.rowwise().minCoeff();
+  res.output_max = res.outputs.rowwise().maxCoeff();
+  res.output_orders = Eigen::VectorXd::LinSpaced(bins, 0.0, static_cast<double>(bins - 1)) / base;
 }
 
 // Transient periods from a start state, the Poincare history kept for the
@@ -246,6 +279,7 @@ void sample_steady_window(const System& system, double omega, int periods,
   res.deflections = std::move(w.deflections);
   res.events = ode.events();
   contact_statistics(system, o, w.mode_time, res);
+  output_statistics(o, periods, res);
   if (variational && res.status == SteadyStatus::kPeriodic && monodromy.size() > 0) {
     res.monodromy = monodromy;
     res.floquet_multipliers = sorted_multipliers(res.monodromy);
@@ -265,6 +299,7 @@ void SteadyStateOptions::validate() const {
   shooting.validate();
   require(lyapunov_periods >= 2, "lyapunov_periods must be >= 2");
   require(lyapunov_warmup >= 0, "lyapunov_warmup must be >= 0");
+  require(harmonics >= 1, "harmonics must be >= 1");
 }
 
 void ShootingOptions::validate() const {
@@ -372,12 +407,13 @@ bool transient_heads_to(const Transient& tr, int P, const Eigen::VectorXd& x,
 // otherwise `note` says why and res holds the counters spent.
 constexpr int kAutoAttempts = 4;
 
-// A start already close to a periodic orbit (a sweep continuing from the
-// previous point's orbit) needs no long transient: after kQuickPeriods, a
-// period map that moves the state by less than kQuickMove of its size (as
-// far as transient_heads_to accepts the transient from the orbit) is shot
-// from at once.  When that quick shot is not taken, auto goes on as from
-// any start: the configured transient, then longer ones.
+// A transient that is already nearly periodic (a sweep continuing from the
+// previous point's orbit, or a well damped start) needs no long transient:
+// from kQuickPeriods on, the first period map that moves the state by less
+// than kQuickMove of its size is shot from at once (accepted as far as
+// transient_heads_to accepts the transient from the orbit).  When that
+// quick shot is not accepted, auto goes on as from any start: the
+// configured transient, then longer ones.
 constexpr int kQuickPeriods = 1;
 constexpr double kQuickMove = 0.05;
 
@@ -487,11 +523,19 @@ bool auto_shoot(const System& system, double omega, const SteadyStateOptions& o,
   const int full = std::min(o.shooting.transient_periods, o.max_transient_periods);
   int length = full;
   bool quick = false;
-  if (full > kQuickPeriods) {
-    found = tr.run(kQuickPeriods, res.residual);
+  // The transient is followed period by period up to the configured length
+  // and shot from as soon as it is nearly periodic: from rest, a well damped
+  // or stiffly driven orbit is often near after 2-8 periods, and the shot is
+  // accepted only where transient_heads_to says the transient is in the
+  // orbit's basin, however early it is taken.
+  while (tr.done() < full - 1) {
+    found = tr.run(tr.done() + 1, res.residual);
     if (found > 0 || tr.failed()) return false;
-    quick = near_periodic(tr);
-    if (quick) length = kQuickPeriods;
+    if (tr.done() >= kQuickPeriods && near_periodic(tr)) {
+      quick = true;
+      length = tr.done();
+      break;
+    }
   }
   ShotOrbit orbit;
   for (int attempt = 0; attempt < kAutoAttempts; ++attempt) {

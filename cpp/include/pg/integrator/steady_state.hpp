@@ -70,6 +70,8 @@ struct SteadyStateOptions {
   bool lyapunov = true;
   int lyapunov_periods = 400;
   int lyapunov_warmup = 40;
+  // Harmonics of Omega in SteadyStateResult::output_phasors.
+  int harmonics = 8;
   // Throws std::invalid_argument naming the field.
   void validate() const;
 };
@@ -93,6 +95,15 @@ struct SteadyStateResult {
   Eigen::MatrixXd outputs;      // outputs x samples
   Eigen::MatrixXd deflections;  // elements x samples (delta_j)
   Eigen::MatrixXd poincare;     // states x (sampled_periods + 1)
+  // Per output over the window (empty if it failed or is not finite):
+  // minimum, maximum, and the one-sided phasors at output_orders x Omega,
+  // y = Re(sum_k Y_k e^{i k Omega tau}), column 0 the mean.  The orders run
+  // 0, 1/B, 2/B, ... up to options.harmonics, B the period multiple of
+  // periodic motion, else the sampled periods (the window's resolution).
+  Eigen::VectorXd output_min;
+  Eigen::VectorXd output_max;
+  Eigen::MatrixXcd output_phasors;  // outputs x orders
+  Eigen::VectorXd output_orders;
   // Per element, fractions of the window: in contact on either flank
   // (|delta| > b), of which on the back flank (delta < -b), in the gap
   // (contact + gap = 1).
@@ -140,8 +151,8 @@ std::vector<SteadyStateResult> sweep(const System& system,
                                      const SweepProgress& progress = nullptr);
 
 // Samples the window of res (res.start_state, res.status set by the caller)
-// over `periods`: outputs, deflections, Poincare section, contact statistics
-// and, if `variational`, the monodromy over res.period_multiple periods
+// over `periods`: outputs, deflections, Poincare section, contact and output
+// statistics and, if `variational`, the monodromy over res.period_multiple periods
 // (also when sample_repeats makes the window longer) and its multipliers.
 void sample_steady_window(const System& system, double omega, int periods,
                           const SteadyStateOptions& options, bool variational,
