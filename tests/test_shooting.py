@@ -190,6 +190,28 @@ def _unstable_hbm_point(model, omegas, harmonics: int = 15):
     return branch, k
 
 
+@pytest.mark.parametrize("zeta", [0.05, 0.02])
+def test_auto_from_rest_shoots_early_and_lands_where_the_transient_does(zeta: float) -> None:
+    # From rest auto shoots as soon as one period moves the state by < 5 %,
+    # here after 3-12 periods (zeta 0.05) and 10-28 (0.02), not after a
+    # fixed 12.  Across the band of coexisting orbits (the baseline's folds
+    # at 0.435-0.619) it must still land on the attractor the transient from
+    # rest settles on: the same period and amplitude (two attractors differ
+    # by O(1); the default transient is within ~1e-7, measured <= 7.6e-8).
+    g = pg.GearPairModel(zeta=zeta)
+    shot_after = []
+    for w in np.linspace(0.40, 0.66, 14):
+        tr = integrate.steady_state(g, w)
+        au = integrate.steady_state(g, w, method="auto")
+        assert tr.periodic and au.periodic, (w, tr.message, au.message)
+        assert au.period_multiple == tr.period_multiple, (w, au.message)
+        assert _rel(au.amplitude, tr.amplitude) <= 1e-5, (w, au.message)
+        if au.method == "shooting":
+            shot_after.append(au.transient_periods)
+    assert len(shot_after) >= 10 and min(shot_after) < 12
+    assert integrate.steady_state(pg.GearPairModel(zeta=zeta), 1.8, method="auto").transient_periods <= 3
+
+
 def test_auto_does_not_jump_to_a_coexisting_attractor() -> None:
     # zeta = 0.01, Omega = 1.4: a stable 1-periodic orbit coexists with the
     # 3-periodic attractor the transient from rest settles on; Newton from a
