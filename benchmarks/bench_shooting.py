@@ -65,6 +65,7 @@ def periodic_points(rtol: float) -> None:
           f"{'ratio auto':>10s} {'ratio shoot':>11s} {'err trans':>9s} {'err auto':>9s} {'periods':>7s}"
           f"  {'equal accuracy: transient':>26s} {'ratio':>6s}")
     ratios, equal = [], []
+    by_model: dict[str, list[float]] = {}  # "gear pair" gathers both dampings
     for label, model, omegas in cases:
         names = model.output_names
         for w in omegas:
@@ -90,12 +91,16 @@ def periodic_points(rtol: float) -> None:
                     break
             ok = e_eq <= e_au
             equal.append(t_eq / t_au)
+            by_model.setdefault(label.split(" zeta")[0], []).append(t_eq / t_au)
             print(line + f"  {t_eq * 1e3:7.1f}ms (steady_tol {steady_tol:.0e}, err {e_eq:.1e}"
                   f"{'' if ok else ', still above auto'}) {t_eq / t_au:5.1f}x"
                   f"{'' if au.method == 'shooting' else '  (auto fell back: ' + au.message + ')'}")
     print(f"  auto vs transient, periodic points: median ratio {np.median(ratios):.1f}x, min "
           f"{np.min(ratios):.1f}x at the default steady_tol; at equal accuracy median "
           f"{np.median(equal):.1f}x, min {np.min(equal):.1f}x")
+    for model_name, r in by_model.items():
+        print(f"  at equal accuracy, {model_name}: median {np.median(r):.1f}x, min {np.min(r):.1f}x, "
+              f"{sum(x >= 5.0 for x in r)} of {len(r)} points at >= 5x (issue 11's goal)")
 
 
 if numba is not None:
