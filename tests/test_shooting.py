@@ -152,9 +152,9 @@ def test_multipliers_are_the_orbits_own_with_sample_repeats(method: str) -> None
 
 @pytest.mark.parametrize("case", ["periodic", "period_3", "not_periodic"])
 def test_harmonics_are_the_dft_of_the_sampled_series(case: str) -> None:
-    # The statistics take a few DFT bins by a product with cached columns on
-    # short windows and by an FFT on long ones; both against numpy's rfft of
-    # the sampled series itself (2 X_k / N, the mean X_0 / N).
+    # The statistics (C++: one real FFT per output, bins k * stride up to
+    # harmonics x Omega) against numpy's rfft of the sampled series itself
+    # (2 X_k / N, the mean X_0 / N), the number of bins included.
     if case == "periodic":
         model, s = pg.GearPairModel(), integrate.steady_state(pg.GearPairModel(), 1.3, time_series=True)
     elif case == "period_3":
@@ -170,7 +170,11 @@ def test_harmonics_are_the_dft_of_the_sampled_series(case: str) -> None:
         spectrum = np.fft.rfft(x) * (2.0 / len(x))
         spectrum[0] /= 2.0
         stride = s.sampled_periods // (s.period_multiple if s.periodic else s.sampled_periods)
-        expected = spectrum[np.arange(len(s.harmonic_orders)) * stride]
+        base = s.period_multiple if s.periodic else s.sampled_periods
+        bins = min(8 * base + 1, (len(x) // 2) // stride + 1)  # harmonics = 8 (the default)
+        assert len(s.harmonic_orders) == len(s.harmonics[name]) == bins
+        assert np.allclose(s.harmonic_orders, np.arange(bins) / base, rtol=0, atol=1e-15)
+        expected = spectrum[np.arange(bins) * stride]
         scale = max(np.abs(spectrum).max(), 1e-300)
         assert np.allclose(s.harmonics[name], expected, rtol=0, atol=1e-12 * scale)
         assert abs(s.mean[name] - x.mean()) <= 1e-12 * scale

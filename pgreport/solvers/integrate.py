@@ -127,8 +127,8 @@ class SteadyStateOptions:
     ``method``: "transient" (the above), "shooting" (Newton on the period map
     from a short transient, ``shooting``), or "auto" (short transient, then
     shooting: as soon as one period moves the state by less than 5 % (after
-    one period from a sweep's previous orbit, after 2-10 from rest on a
-    well damped orbit), at the latest after ``transient_periods``; P = 2, 4, ... when the
+    one period from a sweep's previous orbit, after 2-12 from rest on the
+    gear pair at zeta = 0.05), else after ``transient_periods``; P = 2, 4, ... when the
     orbit found is unstable by a flip; a stable orbit is taken once the
     transient is near it, judged with the orbit's own multipliers; the full
     transient if Newton fails or finds an unstable orbit).
@@ -306,7 +306,7 @@ def _analyse(model: Model, r: Any, o: SteadyStateOptions) -> SteadyState:
     # when the window failed or is not finite.
     phasors = np.asarray(r.output_phasors)
     if phasors.size:
-        orders = np.asarray(r.output_orders)
+        orders = np.array(r.output_orders)  # a copy: the result's own arrays are read-only views
         mean = phasors[:, 0].real
         fundamental = phasors[:, base] if base < len(orders) else np.full(len(names), np.nan + 0j)
         lo, hi = np.asarray(r.output_min), np.asarray(r.output_max)
@@ -406,7 +406,8 @@ def _with_overrides(base: SteadyStateOptions, overrides: tuple[tuple[str, str, A
 def _core_options(o: SteadyStateOptions) -> _core.SteadyStateOptions:
     """o in the C++ core's type, converted once per options value (each
     conversion sets some 40 fields: 40-100 us, a third of a gear-pair
-    point's Python time).  The core takes it by const reference."""
+    point's Python time).  Shared by every call with equal options: the
+    core takes it by const reference, and it must never be mutated."""
     return o.to_core()
 
 

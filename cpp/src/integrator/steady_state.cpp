@@ -125,6 +125,10 @@ void contact_statistics(const System& system, const SteadyStateOptions& o,
 // once a sweep point, right after the window: numpy's calls there cost as
 // much as a gear-pair orbit.
 void output_statistics(const SteadyStateOptions& o, int periods, SteadyStateResult& res) {
+  res.output_min.resize(0);
+  res.output_max.resize(0);
+  res.output_phasors.resize(0, 0);
+  res.output_orders.resize(0);
   const Eigen::Index samples = res.outputs.cols();
   if (samples == 0 || res.status == SteadyStatus::kFailed || !res.outputs.allFinite()) return;
   const int sampled = std::max(periods, 1);
@@ -398,9 +402,8 @@ bool transient_heads_to(const Transient& tr, int P, const Eigen::VectorXd& x,
          (predicted - actual).lpNorm<Eigen::Infinity>() <= 0.1 * actual.lpNorm<Eigen::Infinity>();
 }
 
-// Auto: shooting after transients of growing length (a quick one period
-// when the start is already nearly periodic, transient_periods, then
-// doubled; kAutoAttempts times at most, while Newton finds a stable orbit
+// Auto: shooting after transients of growing length (a quick shot as soon
+// as the transient is nearly periodic, transient_periods, then doubled; kAutoAttempts times at most, while Newton finds a stable orbit
 // the transient is not yet near), each time for P = 1, 2, 4, ... while the
 // orbit found loses its stability by a flip.  Returns true with `shot` the
 // orbit if Newton converged to a stable orbit the transient heads to;
@@ -550,8 +553,8 @@ bool auto_shoot(const System& system, double omega, const SteadyStateOptions& o,
     // not this orbit) is left to the transient, unless this was the quick
     // shot: then the configured transient comes first.
     if (!(quick || stable_elsewhere) || length >= o.max_transient_periods) return false;
-    const int next = std::min(quick ? std::max(full, 2 * length) : std::max(2 * length, length + 8),
-                              o.max_transient_periods);
+    // After a quick shot (length < full) the configured transient is next.
+    const int next = std::min(quick ? full : std::max(2 * length, length + 8), o.max_transient_periods);
     quick = false;
     // The orbit is known: the transient is followed period by period up to
     // the next length and the orbit accepted as soon as the transient is
