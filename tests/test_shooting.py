@@ -169,8 +169,8 @@ def test_harmonics_are_the_dft_of_the_sampled_series(case: str) -> None:
         x = s.series[name]
         spectrum = np.fft.rfft(x) * (2.0 / len(x))
         spectrum[0] /= 2.0
-        stride = s.sampled_periods // (s.period_multiple if s.periodic else s.sampled_periods)
         base = s.period_multiple if s.periodic else s.sampled_periods
+        stride = s.sampled_periods // base
         bins = min(8 * base + 1, (len(x) // 2) // stride + 1)  # harmonics = 8 (the default)
         assert len(s.harmonic_orders) == len(s.harmonics[name]) == bins
         assert np.allclose(s.harmonic_orders, np.arange(bins) / base, rtol=0, atol=1e-15)

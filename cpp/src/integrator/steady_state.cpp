@@ -412,12 +412,11 @@ constexpr int kAutoAttempts = 4;
 
 // A transient that is already nearly periodic (a sweep continuing from the
 // previous point's orbit, or a well damped start) needs no long transient:
-// from kQuickPeriods on, the first period map that moves the state by less
-// than kQuickMove of its size is shot from at once (accepted as far as
-// transient_heads_to accepts the transient from the orbit).  When that
-// quick shot is not accepted, auto goes on as from any start: the
-// configured transient, then longer ones.
-constexpr int kQuickPeriods = 1;
+// the first period map that moves the state by less than kQuickMove of its
+// size is shot from at once (accepted as far as transient_heads_to accepts
+// the transient from the orbit).  When that quick shot is not accepted,
+// auto goes on as from any start: the configured transient, then longer
+// ones.
 constexpr double kQuickMove = 0.05;
 
 // At most this many Newton solves per transient length (period doubling
@@ -534,7 +533,7 @@ bool auto_shoot(const System& system, double omega, const SteadyStateOptions& o,
   while (tr.done() < full - 1) {
     found = tr.run(tr.done() + 1, res.residual);
     if (found > 0 || tr.failed()) return false;
-    if (tr.done() >= kQuickPeriods && near_periodic(tr)) {
+    if (near_periodic(tr)) {
       quick = true;
       length = tr.done();
       break;
