@@ -253,6 +253,10 @@ def test_settings_are_frozen_and_validated():
         pg.hbm.solve(gear_pair(), 1.0, harmonics=0)
     with pytest.raises(ValueError, match="samples"):
         pg.hbm.solve(gear_pair(), 1.0, harmonics=7, samples=8)
+    with pytest.raises(ValueError, match="screening_samples"):
+        pg.hbm.StabilitySettings(screening_samples=4)
+    with pytest.raises(ValueError, match="screening_margin"):
+        pg.hbm.StabilitySettings(screening_margin=0.0)
 
 
 def test_failure_is_reported_with_ceres_message():
@@ -355,6 +359,37 @@ def test_default_planetary_branch_is_mostly_unstable_and_covers_the_range():
     assert b.omega.min() == pytest.approx(0.2) and b.omega.max() == pytest.approx(2.0)
     assert b.stable.mean() < 0.2 and len(b.folds) > 2
     assert {"single", "double"} & set(b.regime["sp1"])
+
+
+def test_screened_stability_keeps_every_verdict_of_the_full_monodromy():
+    """The default branch screens each point's stability with a 64-piece
+    monodromy and computes the 256-piece one only where the coarse verdict
+    could be wrong (near the unit circle, a collision or a kind boundary).
+    On the planetary e = 2 branch (Omega 2.0 -> 0.2, unstable multipliers up
+    to |mu| ~ 4) against screening off: the same stable flag, instability
+    kind and counts of real multipliers below -1 and complex ones outside the
+    circle at every point; multipliers within 1e-3 (the coarse error, 1.6e-4
+    measured against 1024 pieces, a tenth of the 1e-2 margin); the points
+    not screened are the full computation itself (equal to round-off), and
+    most points are screened (else the saving is gone)."""
+    from pgreport.solvers.multipliers import complex_outside, real_beyond_minus_one
+
+    model = pg.PlanetaryModel()
+    screened = pg.hbm.continuation(model, (2.0, 0.2), harmonics=7)
+    full = pg.hbm.continuation(model, (2.0, 0.2), harmonics=7,
+                               stability_settings=pg.hbm.StabilitySettings(screening_samples=0))
+    np.testing.assert_array_equal(screened.z, full.z)  # stability does not steer the follower
+    assert np.array_equal(screened.stable, full.stable)
+    assert list(screened.instability) == list(full.instability)
+    n = len(full)
+    assert 0.8 * n < screened.counters["stability_screened"] < n and full.counters["stability_screened"] == 0
+    exact = 0
+    for a, b in zip(screened.floquet_multipliers, full.floquet_multipliers):
+        assert complex_outside(a) == complex_outside(b) and real_beyond_minus_one(a) == real_beyond_minus_one(b)
+        gap = np.abs(a - b).max()
+        assert gap < 1e-3, (a, b)
+        exact += gap < 1e-12
+    assert exact >= n - screened.counters["stability_screened"]
 
 
 def test_subharmonic_period_contains_the_harmonic_solution():

@@ -58,7 +58,9 @@ void register_hbm(py::module_& m) {
       .def_readwrite("enabled", &StabilityOptions::enabled)
       .def_readwrite("method", &StabilityOptions::method)
       .def_readwrite("tolerance", &StabilityOptions::tolerance)
-      .def_readwrite("monodromy_samples", &StabilityOptions::monodromy_samples);
+      .def_readwrite("monodromy_samples", &StabilityOptions::monodromy_samples)
+      .def_readwrite("screening_samples", &StabilityOptions::screening_samples)
+      .def_readwrite("screening_margin", &StabilityOptions::screening_margin);
 
   py::class_<CorrectorOptions>(m, "CorrectorOptions")
       .def(py::init<>())
@@ -105,6 +107,7 @@ void register_hbm(py::module_& m) {
       .def_readonly("residual_norm", &HbmSolution::residual_norm)
       .def_readonly("message", &HbmSolution::message)
       .def_readonly("stability_computed", &HbmSolution::stability_computed)
+      .def_readonly("stability_samples", &HbmSolution::stability_samples)
       .def_property_readonly("omega", [](const HbmSolution& s) { return s.outputs.omega; })
       .def_property_readonly("excitation_scale",
                              [](const HbmSolution& s) { return s.outputs.excitation_scale; })

@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <complex>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -278,3 +281,37 @@ TEST(HarmonicBalance, ExactQuadratureExcitationDerivativeUsesEveryHarmonic) {
 
 }  // namespace
 }  // namespace pg
+
+namespace {
+// Multipliers as monodromy_stability would return them (descending modulus).
+pg::HillStability with_multipliers(std::vector<std::complex<double>> mu) {
+  std::sort(mu.begin(), mu.end(), [](auto a, auto b) { return std::abs(a) > std::abs(b); });
+  pg::HillStability s;
+  s.multipliers = Eigen::Map<Eigen::VectorXcd>(mu.data(), static_cast<Eigen::Index>(mu.size()));
+  return s;
+}
+}  // namespace
+
+// The screened monodromy keeps a coarse result only where errors far below
+// the margin cannot change the verdict, the kind or the real / complex counts
+// outside the unit circle: each case below is one way they could change.
+TEST(MonodromyScreening, VerdictIsRobustOnlyClearOfEveryBoundary) {
+  using C = std::complex<double>;
+  const double m = 1e-2;
+  const auto robust = [&](std::vector<C> mu) { return pg::verdict_is_robust(with_multipliers(mu), m); };
+  EXPECT_TRUE(robust({C(0.5, 0.3), C(0.5, -0.3), C(-0.2, 0.0)}));         // clearly stable
+  EXPECT_TRUE(robust({C(1.5, 0.0), C(0.3, 0.0)}));                        // clearly unstable (fold kind)
+  EXPECT_FALSE(robust({C(0.995, 0.0), C(0.3, 0.0)}));                     // near the unit circle
+  EXPECT_FALSE(robust({C(0.0, 1.005), C(0.0, -1.005)}));                  // a pair near it
+  EXPECT_FALSE(robust({C(1.5, 0.005), C(1.5, -0.005), C(0.2, 0.0)}));     // a pair meeting on the axis
+  EXPECT_FALSE(robust({C(-1.5, 0.0), C(-1.49, 0.0)}));                    // two reals about to leave it
+  EXPECT_TRUE(robust({C(-1.5, 0.0), C(-1.5 * (1 + 1e-9), 0.0)}));         // one double root (symmetry)
+  EXPECT_TRUE(robust({C(1.2, 0.0), C(1.2, 0.0), C(1.1, 0.6), C(1.1, -0.6)}));  // exact double, apart from the pair
+  // The kind: the leading multiplier's angle near 0.05 (fold | NS) ...
+  EXPECT_FALSE(robust({std::polar(1.5, 0.055), std::polar(1.5, -0.055)}));
+  // ... or another kind with nearly the leading modulus.
+  EXPECT_FALSE(robust({C(-1.5, 0.0), std::polar(1.495, 1.0), std::polar(1.495, -1.0)}));
+  EXPECT_TRUE(robust({C(-1.5, 0.0), std::polar(1.3, 1.0), std::polar(1.3, -1.0)}));
+  EXPECT_TRUE(robust({std::polar(1.5, 1.0), std::polar(1.5, -1.0), std::polar(1.495, 2.0), std::polar(1.495, -2.0)}));
+  EXPECT_FALSE(robust({C(std::nan(""), 0.0)}));
+}

@@ -97,12 +97,18 @@ class StabilitySettings:
     method: str = _STABILITY_DEFAULTS.method.name  # or "hill" (Hill's method)
     tolerance: float = _STABILITY_DEFAULTS.tolerance
     monodromy_samples: int = _STABILITY_DEFAULTS.monodromy_samples
+    #: Coarse monodromy first, kept where its verdict is clear (0: off).
+    screening_samples: int = _STABILITY_DEFAULTS.screening_samples
+    screening_margin: float = _STABILITY_DEFAULTS.screening_margin
 
     def __post_init__(self) -> None:
         _check(self.method in ("hill", "monodromy"), "method",
                f"must be 'hill' or 'monodromy' (got {self.method!r})")
         _check(self.tolerance >= 0, "tolerance", "must be >= 0")
         _check(self.monodromy_samples >= 8, "monodromy_samples", "must be >= 8")
+        _check(self.screening_samples == 0 or self.screening_samples >= 8, "screening_samples",
+               "must be 0 (off) or >= 8")
+        _check(self.screening_margin > 0, "screening_margin", "must be > 0")
 
     def to_core(self, enabled: bool = True) -> _core.StabilityOptions:
         s = _core.StabilityOptions()
@@ -110,6 +116,8 @@ class StabilitySettings:
         s.method = getattr(_core.StabilityMethod, self.method)
         s.tolerance = self.tolerance
         s.monodromy_samples = self.monodromy_samples
+        s.screening_samples = self.screening_samples
+        s.screening_margin = self.screening_margin
         return s
 
 
@@ -406,6 +414,9 @@ def _run(model, o, copt, stability, output: str | None, progress, cover_range: b
     for r in runs:
         for key, value in dict(r.counters).items():
             counters[key] = counters.get(key, 0) + int(value)
+    # Points whose stability the coarse (screening) monodromy settled.
+    counters["stability_screened"] = sum(0 < s.stability_samples < stability.monodromy_samples
+                                         for r in runs for s in r.points)
     reasons = [r.stop_reason for r in runs]
     return Branch(
         parameter=param, omega=omega, excitation_scale=scale, amplitude=branch_amp,

@@ -90,17 +90,35 @@ bool StabilityOptions::IsValid(std::string* error) const {
     if (error) *error = "tolerance must be >= 0 and monodromy_samples >= 8";
     return false;
   }
+  if ((screening_samples != 0 && screening_samples < 8) || !(screening_margin > 0.0)) {
+    if (error) *error = "screening_samples must be 0 (off) or >= 8 and screening_margin > 0";
+    return false;
+  }
   return true;
 }
 
 HillStability hbm_stability(HarmonicBalance& hb, const Eigen::VectorXd& z,
-                            const StabilityOptions& so) {
+                            const StabilityOptions& so, int* samples_used) {
   const int nx = hb.num_unknowns();
   const double omega = hb.omega_at(z[nx]);
   const double period = 2.0 * M_PI * hb.options().subharmonic / omega;
   if (so.method == StabilityMethod::kMonodromy) {
+    if (so.screening_samples > 0 && so.screening_samples < so.monodromy_samples) {
+      HillStability coarse =
+          monodromy_stability(hb.monodromy(z, so.screening_samples), period, so.tolerance);
+      // The verdict's threshold is |mu| = exp(tolerance T), 1 at the default.
+      const double to_threshold =
+          std::log(std::abs(coarse.multipliers[0])) - so.tolerance * period;
+      if (verdict_is_robust(coarse, so.screening_margin) &&
+          std::abs(to_threshold) > so.screening_margin) {
+        if (samples_used) *samples_used = so.screening_samples;
+        return coarse;
+      }
+    }
+    if (samples_used) *samples_used = so.monodromy_samples;
     return monodromy_stability(hb.monodromy(z, so.monodromy_samples), period, so.tolerance);
   }
+  if (samples_used) *samples_used = 0;
   RowMatrix jac(nx, nx + 1);
   Eigen::VectorXd r(nx);
   hb.Evaluate(z.data(), r.data(), jac.data());
@@ -119,7 +137,7 @@ void add_stability(HarmonicBalance& hb, const Eigen::VectorXd& z, const Stabilit
                    HbmSolution& s) {
   if (!so.enabled) return;
   try {
-    s.stability = hbm_stability(hb, z, so);
+    s.stability = hbm_stability(hb, z, so, &s.stability_samples);
     s.stability_computed = true;
   } catch (const std::runtime_error&) {
     s.stability_computed = false;
@@ -161,6 +179,7 @@ HbmSolution hbm_solve(const System& system, HbmOptions options, const CorrectorO
   }
   StabilityOptions sc = so;
   sc.enabled = so.enabled && c.converged;
+  sc.screening_samples = 0;  // one point: its accurate multipliers (screening is for branches)
   HbmSolution s = hbm_postprocess(hb, z, sc);
   s.converged = c.converged;
   s.iterations = c.iterations;

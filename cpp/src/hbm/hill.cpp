@@ -25,14 +25,64 @@ const char* instability_name(Instability i) {
 
 namespace {
 
+constexpr double kKindAngle = 0.05;  // |arg mu| below: fold; above pi minus it: period doubling
+
 Instability classify(std::complex<double> mu) {
   const double arg = std::abs(std::arg(mu));
-  constexpr double kAngle = 0.05;
-  if (arg < kAngle) return Instability::kFold;
-  return arg > M_PI - kAngle ? Instability::kPeriodDoubling : Instability::kNeimarkSacker;
+  if (arg < kKindAngle) return Instability::kFold;
+  return arg > M_PI - kKindAngle ? Instability::kPeriodDoubling : Instability::kNeimarkSacker;
+}
+
+// |Im mu| / |mu| at or below which a multiplier counts as real (Python's
+// multipliers.COMPLEX): a double root split by round-off, as the cyclic
+// symmetry of equally spaced planets makes many, stays one real double.
+constexpr double kRealTolerance = 1e-6;
+
+bool is_real(std::complex<double> mu) { return std::abs(mu.imag()) <= kRealTolerance * std::abs(mu); }
+
+// Within margin of each other, yet not one (round-off split) double root.
+bool close_but_distinct(double gap, double scale, double margin) {
+  return gap > kRealTolerance * scale && gap <= margin * scale;
 }
 
 }  // namespace
+
+bool verdict_is_robust(const HillStability& s, double margin) {
+  const Eigen::VectorXcd& mu = s.multipliers;  // by descending modulus
+  std::vector<std::complex<double>> outside;
+  for (Eigen::Index i = 0; i < mu.size(); ++i) {
+    const double r = std::abs(mu[i]);
+    if (!std::isfinite(r) || std::abs(r - 1.0) <= margin * std::max(1.0, r)) return false;
+    if (r > 1.0) outside.push_back(mu[i]);
+  }
+  for (size_t i = 0; i < outside.size(); ++i) {
+    const double r = std::abs(outside[i]);
+    // A complex pair about to meet on the real axis, or two real ones
+    // about to leave it: a refined run could count them differently.
+    if (!is_real(outside[i]) && std::abs(outside[i].imag()) <= margin * r) return false;
+    for (size_t j = i + 1; j < outside.size(); ++j) {
+      if (is_real(outside[i]) && is_real(outside[j]) &&
+          close_but_distinct(std::abs(outside[i] - outside[j]), r, margin)) {
+        return false;
+      }
+    }
+  }
+  if (outside.empty()) return true;
+  const double arg = std::abs(std::arg(outside[0]));
+  if (std::abs(arg - kKindAngle) <= margin || std::abs(arg - (M_PI - kKindAngle)) <= margin) {
+    return false;
+  }
+  // The kind is the leading multiplier's: one of another kind with nearly
+  // its modulus could lead in a refined run.
+  const double r0 = std::abs(outside[0]);
+  for (size_t j = 1; j < outside.size(); ++j) {
+    if (classify(outside[j]) != classify(outside[0]) &&
+        close_but_distinct(r0 - std::abs(outside[j]), r0, margin)) {
+      return false;
+    }
+  }
+  return true;
+}
 
 HillStability monodromy_stability(const Eigen::MatrixXd& phi, double period, double tolerance) {
   if (phi.rows() != phi.cols() || phi.rows() < 1 || !(period > 0.0)) {

@@ -30,6 +30,16 @@ struct StabilityOptions {
   // within 4.3e-7 of 2048 pieces at 256 (6.7e-6 at 128, 2.5e-8 at 512),
   // i.e. exponents within ~1e-7 of the tolerance's 1e-6.
   int monodromy_samples = 256;
+  // Screening of branch points (hbm_continuation; hbm_solve computes the
+  // full monodromy): the monodromy at screening_samples pieces first (the
+  // planetary e = 2 branch's multipliers, |mu| up to 4, within 1.6e-4 of
+  // 1024 pieces at 64, 9.7e-6 at 128, 6.2e-7 at 256); it is kept where
+  // verdict_is_robust (hill.hpp) with screening_margin, 60x that error:
+  // the verdict, the kind and the counts of real / complex multipliers
+  // outside the circle are then those of the full monodromy, computed
+  // everywhere else (681 of the 729 points were screened).  0: off.
+  int screening_samples = 64;
+  double screening_margin = 1e-2;
 
   bool IsValid(std::string* error) const;
 };
@@ -43,6 +53,7 @@ struct HbmSolution {
   std::string message;        // Ceres' message
   bool stability_computed = false;
   HillStability stability;
+  int stability_samples = 0;  // monodromy pieces behind stability (0: Hill's method)
 };
 
 struct HbmBranch {
@@ -65,9 +76,10 @@ struct HbmBranch {
 bool hbm_start(const System& system, const HbmOptions& options, double omega,
                const CorrectorOptions& corrector, Eigen::VectorXd* z, std::string* message);
 
-// Stability of the solution z = [x; lambda] by the chosen method.
+// Stability of the solution z = [x; lambda] by the chosen method;
+// *samples_used (if given) receives the monodromy pieces behind it.
 HillStability hbm_stability(HarmonicBalance& hb, const Eigen::VectorXd& z,
-                            const StabilityOptions& stability);
+                            const StabilityOptions& stability, int* samples_used = nullptr);
 
 // Postprocessing of a converged z (outputs and, if enabled, stability).
 // Where the stability eigensolver fails (a long period at low Omega),
