@@ -92,7 +92,13 @@ def test_fold_kinds_agree_with_the_integrator(curves):
         grid = omega_f + sign * np.array([-0.02, -0.01, -OFFSET, OFFSET])
         y0 = orbit(model, np.asarray(pg.hbm.solve(model, float(grid[0]), H, guess=np.append(stable.z[:-1], grid[0])).z),
                    H)(0.0)
-        sw = pg.integrate.sweep(model, grid, sweep, y0=y0, max_transient_periods=600, lyapunov=False)
+        # Past a saddle-node the orbit is left slowly (the escape time grows
+        # like 1/sqrt of the distance to the fold): at e = 0.32 the peak-to-
+        # peak after 600 periods was 1.29x on the stop-21 machine (above
+        # 1.3x on earlier ones: the escape amplifies rounding), 3.1x after
+        # 1200 and 4.0x after 3000 (not T-periodic in any); e = 0.3: 1.7x,
+        # 2.3x, 2.3x.  2000 periods are well past the start of the escape.
+        sw = pg.integrate.sweep(model, grid, sweep, y0=y0, max_transient_periods=2000, lyapunov=False)
         before, after = sw.points[-2], sw.points[-1]
         assert before.periodic and abs(before.amplitude[OUTPUT] - stable.amplitude[OUTPUT]) < 1e-3 * stable.amplitude[OUTPUT]
         ratio = after.peak_to_peak[OUTPUT] / before.peak_to_peak[OUTPUT]

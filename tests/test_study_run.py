@@ -220,3 +220,32 @@ def test_python_api_builds_runs_and_tabulates(tmp_path):
     assert set(df["case"]) == {"T_h=50 N m", "T_h=100.0"}
     svg, rows = pg.figures.frequency_response(results.study("load"), "X_sd1")
     assert svg.startswith("<svg") and len(rows) == 60
+
+
+def test_validation_steady_states_shoot_by_default_where_the_transient_does_not_settle(tmp_path):
+    """The printed-module case (module 0.25 mm, e = 0.2) at Omega = 1.6 is
+    lightly damped: the transient alone is not periodic within the study's
+    1000 periods, while "auto" (the default) shoots a stable orbit the
+    transient approaches, at the amplitude the transient was heading to
+    (within 1e-3 relative; independently: shooting from rest at rtol 1e-11)."""
+    def run(steady_state: str | None):
+        integrator = {} if steady_state is None else {"steady_state": steady_state}
+        study = pg.study_from_dict({
+            "name": "printed module",
+            "model": {"parameter_set": "sun_hu_2003", "overrides": {"module": "0.25 mm"}},
+            "solver": {"hbm": {"enabled": False}, "linear": {"points": 10}, "integrator": integrator},
+            "outputs": ["X_sd1"],
+            "studies": [{"name": "e", "parameter": "e", "values": [0.2], "validate": {"omegas": [1.6]}}],
+            "report": {"output": str(tmp_path / f"out-{steady_state}")},
+        })
+        case = pg.run(study, jobs=1, progress=False).study("e")[0]
+        assert case.status == "ok", case.message
+        points = case.data["integrator"]["points"]
+        return bool(points["periodic"][0]), float(points["amplitude"]["X_sd1"][0])
+
+    default, transient = run(None), run("transient")
+    assert default[0] and not transient[0]
+    p = pg.parameters.sun_hu_2003().replace(module=0.25e-3, e_sp_a=2e-6, e_rp_a=2e-6)
+    ref = pg.shooting.solve(pg.PlanetaryModel(p), 1.6, rtol=1e-11, atol=1e-13, tol=1e-11)
+    assert ref.stable and default[1] == pytest.approx(ref.amplitude["X_sd1"], rel=1e-6)
+    assert transient[1] == pytest.approx(ref.amplitude["X_sd1"], rel=1e-3)

@@ -302,12 +302,15 @@ def _integrator(model: Model, settings: SolverSettings, validation: ValidationSp
     from ..solvers import integrate
 
     options = _integrator_options(settings)
+    # The steady-state method rides on the base options: the keyword
+    # "method" of the overrides is the stepper's RK pair.
+    base = integrate.SteadyStateOptions(method=settings.integrator.steady_state)
     out: dict[str, Any] = {}
     omegas = np.asarray(validation.omegas, dtype=float)
     if omegas.size:
         points = []
         for k, w in enumerate(omegas):
-            points.append(integrate.steady_state(model, float(w), **options))
+            points.append(integrate.steady_state(model, float(w), base, **options))
             if progress:
                 progress("integrator", k + 1)
         out["points"] = _steady_block(points, omegas)
@@ -320,7 +323,7 @@ def _integrator(model: Model, settings: SolverSettings, validation: ValidationSp
             def on_point(i: int, n: int, point: Any, start: int = done) -> None:
                 if progress:
                     progress("integrator", start + i + 1)
-            sweep = integrate.sweep(model, grid, direction=direction, progress=on_point, **options)
+            sweep = integrate.sweep(model, grid, direction=direction, options=base, progress=on_point, **options)
             done += len(sweep.omega)
             block = _steady_block(sweep.points, np.asarray(sweep.omega))
             block["poincare_omega"] = np.asarray(sweep.poincare_omega)

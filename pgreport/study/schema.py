@@ -107,6 +107,13 @@ class IntegratorSettings(_Strict):
     method: Literal[limits.INTEGRATOR_METHODS] = limits.INTEGRATOR_METHODS[0]  # type: ignore[valid-type]
     #: Excitation periods integrated at most before a point is called "not periodic".
     max_transient_periods: int = 1000
+    #: How validation points and sweeps find their steady states: "auto" (a
+    #: short transient, then shooting, accepted only for a stable orbit the
+    #: transient is already near; else the full transient) or "transient"
+    #: alone.  "auto" by default: at light damping the transient alone calls
+    #: periodic orbits "not periodic" (the printed-module case at e = 0.2,
+    #: Omega = 1.6: not settled in 1000 periods, an orbit found by shooting).
+    steady_state: Literal["auto", "transient"] = "auto"
     #: Periods of tangent dynamics for the largest Lyapunov exponent of motion
     #: that is not periodic (0: not computed; a study-level switch, so its
     #: bounds are the schema's).  200 keeps a study's cost at about +35 % on
