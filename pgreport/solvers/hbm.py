@@ -380,6 +380,36 @@ def _replace(settings: ContinuationSettings, **changes) -> ContinuationSettings:
     return ContinuationSettings(**values)
 
 
+def _columns(sols: list, outputs: int) -> dict[str, Any]:
+    """The branch's per-point arrays straight from the core's solutions
+    (as _point reads them; a Point per point cost a gear-pair branch ~4 ms,
+    a tenth of its time).  Stability unknown: stable False, no kind."""
+    n = len(sols)
+    known = np.array([s.stability_computed for s in sols], dtype=bool)
+    coefficients = np.asarray(sols[0].output_coefficients).shape[1] if n else 0
+    unknowns = len(sols[0].z) if n else 0
+
+    def stack(values: list, shape: tuple[int, ...]) -> np.ndarray:
+        return np.array(values, dtype=float).reshape(n, *shape)
+
+    return {
+        "omega": np.array([s.omega for s in sols], dtype=float),
+        "excitation_scale": np.array([s.excitation_scale for s in sols], dtype=float),
+        "amplitude": stack([s.amplitude for s in sols], (outputs,)),
+        "peak_to_peak": stack([s.peak_to_peak for s in sols], (outputs,)),
+        "mean": stack([s.mean for s in sols], (outputs,)),
+        "coefficients": stack([s.output_coefficients for s in sols], (outputs, coefficients)),
+        "regime": [s.regime for s in sols],
+        "stable": np.array([bool(s.stable) for s in sols], dtype=bool) & known,
+        "stability_known": known,
+        "instability": np.array([s.instability if k else "" for s, k in zip(sols, known)], dtype=object),
+        "floquet_multipliers": [np.asarray(s.floquet_multipliers) for s in sols],
+        "iterations": np.array([s.iterations for s in sols], dtype=int),
+        "residual_norm": np.array([s.residual_norm for s in sols], dtype=float),
+        "z": stack([s.z for s in sols], (unknowns,)),
+    }
+
+
 def _run(model, o, copt, stability, output: str | None, progress, cover_range: bool = True) -> Branch:
     output = output or model.primary_output
     _check(output in model.output_names, "output", f"unknown output {output!r}; valid: {model.output_names}")
@@ -395,14 +425,14 @@ def _run(model, o, copt, stability, output: str | None, progress, cover_range: b
         back = _swap(copt)
         runs.append(_core.hbm_continuation(model.system, o, back, stability, cb))
     wall = time.perf_counter() - t0
-    points = [_point(model, s) for r in runs for s in r.points]
+    sols = [s for r in runs for s in r.points]
     segment = np.concatenate([np.full(len(r.points), k, dtype=int) for k, r in enumerate(runs)])
     names, meshes = model.output_names, model.mesh_names
     is_freq = o.parameter == _core.HbmParameter.frequency
-    omega = np.array([p.omega for p in points])
-    scale = np.array([p.excitation_scale for p in points])
-    branch_amp = {n: np.array([p.amplitude[n] for p in points]) for n in names}
-    stable = np.array([p.stable for p in points], dtype=bool)
+    cols = _columns(sols, len(names))
+    omega, scale = cols["omega"], cols["excitation_scale"]
+    branch_amp = {n: cols["amplitude"][:, k].copy() for k, n in enumerate(names)}
+    stable = cols["stable"]
     param = omega if is_freq else scale
     raw_folds, offset = [], 0
     for r in runs:
@@ -415,22 +445,20 @@ def _run(model, o, copt, stability, output: str | None, progress, cover_range: b
         for key, value in dict(r.counters).items():
             counters[key] = counters.get(key, 0) + int(value)
     # Points whose stability the coarse (screening) monodromy settled.
-    counters["stability_screened"] = sum(0 < s.stability_samples < stability.monodromy_samples
-                                         for r in runs for s in r.points)
+    counters["stability_screened"] = sum(0 < s.stability_samples < stability.monodromy_samples for s in sols)
     reasons = [r.stop_reason for r in runs]
     return Branch(
         parameter=param, omega=omega, excitation_scale=scale, amplitude=branch_amp,
-        peak_to_peak={n: np.array([p.peak_to_peak[n] for p in points]) for n in names},
-        mean={n: np.array([p.mean[n] for p in points]) for n in names},
-        coefficients={n: np.array([p.coefficients[n] for p in points]).reshape(len(points), -1)
-                      for n in names},
-        regime={m: np.array([p.regime[m] for p in points], dtype=object) for m in meshes},
+        peak_to_peak={n: cols["peak_to_peak"][:, k].copy() for k, n in enumerate(names)},
+        mean={n: cols["mean"][:, k].copy() for k, n in enumerate(names)},
+        coefficients={n: cols["coefficients"][:, k, :].copy() for k, n in enumerate(names)},
+        regime={m: np.array([r[j] for r in cols["regime"]], dtype=object) for j, m in enumerate(meshes)},
         stable=stable,
-        stability_known=np.array([p.stability_known for p in points], dtype=bool),
-        instability=np.array([p.instability for p in points], dtype=object),
-        floquet_multipliers=[p.floquet_multipliers for p in points],
-        iterations=np.array([p.iterations for p in points], dtype=int),
-        residual_norm=np.array([p.residual_norm for p in points]),
+        stability_known=cols["stability_known"],
+        instability=cols["instability"],
+        floquet_multipliers=cols["floquet_multipliers"],
+        iterations=cols["iterations"],
+        residual_norm=cols["residual_norm"],
         folds=folds, stop_reason=reasons[-1], message="; ".join(r.message for r in runs),
         counters=counters,
         timings={"wall": wall, "core": sum(r.seconds for r in runs),
@@ -439,7 +467,7 @@ def _run(model, o, copt, stability, output: str | None, progress, cover_range: b
                  "stability": sum(r.stability_seconds for r in runs),
                  "outputs": sum(r.output_seconds for r in runs)},
         harmonics=o.harmonics, samples=runs[0].samples, output=output,
-        z=np.array([p.z for p in points]).reshape(len(points), -1), segment=segment,
+        z=cols["z"], segment=segment,
         stop_reasons=reasons, diagnostics=_diagnostics(runs, folds, copt.certify))
 
 
