@@ -392,6 +392,25 @@ def test_screened_stability_keeps_every_verdict_of_the_full_monodromy():
     assert exact >= n - screened.counters["stability_screened"]
 
 
+def test_screened_stability_of_a_subharmonic_branch_keeps_every_verdict():
+    """nu = 2 (the gear pair with stiffness ripple khat = 0.4, H = 9): the
+    coarse monodromy covers 2T with twice the pieces, so its error stays
+    that of one period (4.3e-6 measured); against 2048 pieces: the same
+    flags, kinds and counts at every point, multipliers within 1e-4."""
+    from pgreport.solvers.multipliers import complex_outside, real_beyond_minus_one
+
+    model = pg.GearPairModel(khat=0.4)
+    screened = pg.hbm.continuation(model, (0.6, 2.4), harmonics=9, subharmonic=2)
+    fine = pg.hbm.continuation(model, (0.6, 2.4), harmonics=9, subharmonic=2,
+                               stability_settings=pg.hbm.StabilitySettings(screening_samples=0,
+                                                                           monodromy_samples=2048))
+    assert screened.counters["stability_screened"] > 0.8 * len(fine) and 0.2 < fine.stable.mean() < 0.8
+    assert np.array_equal(screened.stable, fine.stable) and list(screened.instability) == list(fine.instability)
+    for a, b in zip(screened.floquet_multipliers, fine.floquet_multipliers):
+        assert complex_outside(a) == complex_outside(b) and real_beyond_minus_one(a) == real_beyond_minus_one(b)
+        assert np.abs(a - b).max() < 1e-4
+
+
 def test_subharmonic_period_contains_the_harmonic_solution():
     """nu = 2 (period 2T): the T-periodic solution is a solution too, its
     harmonic k sitting at response harmonic 2k."""

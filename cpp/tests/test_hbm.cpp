@@ -313,5 +313,11 @@ TEST(MonodromyScreening, VerdictIsRobustOnlyClearOfEveryBoundary) {
   EXPECT_FALSE(robust({C(-1.5, 0.0), std::polar(1.495, 1.0), std::polar(1.495, -1.0)}));
   EXPECT_TRUE(robust({C(-1.5, 0.0), std::polar(1.3, 1.0), std::polar(1.3, -1.0)}));
   EXPECT_TRUE(robust({std::polar(1.5, 1.0), std::polar(1.5, -1.0), std::polar(1.495, 2.0), std::polar(1.495, -2.0)}));
+  // Two kinds tied in modulus (either may sort first), however exactly.
+  EXPECT_FALSE(robust({C(-1.5, 0.0), std::polar(1.5, 1.0), std::polar(1.5, -1.0)}));
+  EXPECT_FALSE(robust({C(-1.5, 0.0), C(1.5, 0.0)}));
+  EXPECT_FALSE(robust({C(-1.5, 0.0), C(1.5 * (1 - 5e-7), 0.0)}));
+  // A runner-up of the leader's kind, but at a kind boundary, could lead as a fold.
+  EXPECT_FALSE(robust({std::polar(1.5, 1.0), std::polar(1.5, -1.0), std::polar(1.495, 0.055), std::polar(1.495, -0.055)}));
   EXPECT_FALSE(robust({C(std::nan(""), 0.0)}));
 }

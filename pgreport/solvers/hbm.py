@@ -380,14 +380,14 @@ def _replace(settings: ContinuationSettings, **changes) -> ContinuationSettings:
     return ContinuationSettings(**values)
 
 
-def _columns(sols: list, outputs: int) -> dict[str, Any]:
+def _columns(sols: list, outputs: int, harmonics: int, dofs: int) -> dict[str, Any]:
     """The branch's per-point arrays straight from the core's solutions
     (as _point reads them; a Point per point cost a gear-pair branch ~4 ms,
     a tenth of its time).  Stability unknown: stable False, no kind."""
     n = len(sols)
     known = np.array([s.stability_computed for s in sols], dtype=bool)
-    coefficients = np.asarray(sols[0].output_coefficients).shape[1] if n else 0
-    unknowns = len(sols[0].z) if n else 0
+    coefficients = 2 * harmonics + 1  # [y0, a1, b1, ..., aH, bH]
+    unknowns = dofs * coefficients + 1  # [coefficients; lambda]
 
     def stack(values: list, shape: tuple[int, ...]) -> np.ndarray:
         return np.array(values, dtype=float).reshape(n, *shape)
@@ -429,7 +429,7 @@ def _run(model, o, copt, stability, output: str | None, progress, cover_range: b
     segment = np.concatenate([np.full(len(r.points), k, dtype=int) for k, r in enumerate(runs)])
     names, meshes = model.output_names, model.mesh_names
     is_freq = o.parameter == _core.HbmParameter.frequency
-    cols = _columns(sols, len(names))
+    cols = _columns(sols, len(names), o.harmonics, model.system.dofs)
     omega, scale = cols["omega"], cols["excitation_scale"]
     branch_amp = {n: cols["amplitude"][:, k].copy() for k, n in enumerate(names)}
     stable = cols["stable"]

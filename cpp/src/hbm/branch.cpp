@@ -103,16 +103,20 @@ HillStability hbm_stability(HarmonicBalance& hb, const Eigen::VectorXd& z,
   const double omega = hb.omega_at(z[nx]);
   const double period = 2.0 * M_PI * hb.options().subharmonic / omega;
   if (so.method == StabilityMethod::kMonodromy) {
-    if (so.screening_samples > 0 && so.screening_samples < so.monodromy_samples) {
-      HillStability coarse =
-          monodromy_stability(hb.monodromy(z, so.screening_samples), period, so.tolerance);
-      // The verdict's threshold is |mu| = exp(tolerance T), 1 at the default.
-      const double to_threshold =
-          std::log(std::abs(coarse.multipliers[0])) - so.tolerance * period;
-      if (verdict_is_robust(coarse, so.screening_margin) &&
-          std::abs(to_threshold) > so.screening_margin) {
-        if (samples_used) *samples_used = so.screening_samples;
-        return coarse;
+    // Pieces per excitation period, as the error goes: nu T takes nu times
+    // the screening pieces (measured: 64 over 2T left 6.5e-4, over T 1.1e-4).
+    const int coarse_pieces = so.screening_samples * hb.options().subharmonic;
+    if (so.screening_samples > 0 && coarse_pieces < so.monodromy_samples) {
+      try {
+        HillStability coarse = monodromy_stability(hb.monodromy(z, coarse_pieces), period, so.tolerance);
+        // The verdict's threshold is |mu| = exp(tolerance T), 1 at the default.
+        const double to_threshold = std::log(std::abs(coarse.multipliers[0])) - so.tolerance * period;
+        if (verdict_is_robust(coarse, so.screening_margin) && std::abs(to_threshold) > so.screening_margin) {
+          if (samples_used) *samples_used = coarse_pieces;
+          return coarse;
+        }
+      } catch (const std::runtime_error&) {
+        // The coarse eigensolver failed: the full monodromy decides.
       }
     }
     if (samples_used) *samples_used = so.monodromy_samples;

@@ -68,18 +68,17 @@ bool verdict_is_robust(const HillStability& s, double margin) {
     }
   }
   if (outside.empty()) return true;
-  const double arg = std::abs(std::arg(outside[0]));
-  if (std::abs(arg - kKindAngle) <= margin || std::abs(arg - (M_PI - kKindAngle)) <= margin) {
-    return false;
-  }
-  // The kind is the leading multiplier's: one of another kind with nearly
-  // its modulus could lead in a refined run.
+  // The kind is the leading multiplier's.  Every multiplier that could lead
+  // in a refined run (modulus within margin of the leading one) must be clear
+  // of the kind's angle boundaries, and of one kind with the leader: two
+  // kinds are never one split root, and a tie sorts either way.
   const double r0 = std::abs(outside[0]);
-  for (size_t j = 1; j < outside.size(); ++j) {
-    if (classify(outside[j]) != classify(outside[0]) &&
-        close_but_distinct(r0 - std::abs(outside[j]), r0, margin)) {
-      return false;
-    }
+  const Instability kind = classify(outside[0]);
+  for (const std::complex<double>& m : outside) {
+    if (r0 - std::abs(m) > margin * r0) break;  // by descending modulus
+    const double arg = std::abs(std::arg(m));
+    if (std::abs(arg - kKindAngle) <= margin || std::abs(arg - (M_PI - kKindAngle)) <= margin) return false;
+    if (classify(m) != kind) return false;
   }
   return true;
 }

@@ -31,9 +31,11 @@ struct StabilityOptions {
   // i.e. exponents within ~1e-7 of the tolerance's 1e-6.
   int monodromy_samples = 256;
   // Screening of branch points (hbm_continuation; hbm_solve computes the
-  // full monodromy): the monodromy at screening_samples pieces first (the
-  // planetary e = 2 branch's multipliers, |mu| up to 4, within 1.6e-4 of
-  // 1024 pieces at 64, 9.7e-6 at 128, 6.2e-7 at 256); it is kept where
+  // full monodromy): the monodromy at screening_samples pieces per
+  // excitation period first (nu T: nu times as many; the planetary e = 2
+  // branch's multipliers, |mu| up to 4, within 1.6e-4 of 1024 pieces at 64,
+  // 9.7e-6 at 128, 6.2e-7 at 256; a coarse eigensolver failure falls
+  // through to the full monodromy); it is kept where
   // verdict_is_robust (hill.hpp) with screening_margin, 60x that error:
   // the verdict, the kind and the counts of real / complex multipliers
   // outside the circle are then those of the full monodromy, computed

@@ -37,10 +37,11 @@ HillStability monodromy_stability(const Eigen::MatrixXd& monodromy, double perio
 // the verdict: none within margin of the unit circle and, outside it, no
 // complex pair within margin of the real axis, no two real ones within
 // margin of each other (either could change the real / complex counts),
-// the leading one clear of the kind's angle boundaries and of the modulus
-// of any of another kind.  A double root split by round-off (1e-6
-// relative: the planets' cyclic symmetry) is one root in every run and
-// does not count as close.  The screened monodromy relies on it.
+// and every one within margin of the leading modulus (it could lead in a
+// refined run) of the leader's kind and clear of the kind's angle
+// boundaries.  Two real roots split by round-off (1e-6 relative: the
+// planets' cyclic symmetry) are one double root in every run and do not
+// count as close.  The screened monodromy relies on it.
 bool verdict_is_robust(const HillStability& s, double margin);
 
 // delta0..2 are square of size dofs * (2H + 1); period = 2 pi nu / Omega.
