@@ -227,21 +227,27 @@ def test_validation_steady_states_shoot_by_default_where_the_transient_does_not_
     lightly damped: the transient alone is not periodic within the study's
     1000 periods, while "auto" (the default) shoots a stable orbit the
     transient approaches, at the amplitude the transient was heading to
-    (within 1e-3 relative; independently: shooting from rest at rtol 1e-11)."""
+    (within 1e-3 relative; independently: shooting from rest at rtol 1e-11),
+    in the validation points and in the up and down sweeps alike."""
     def run(steady_state: str | None):
         integrator = {} if steady_state is None else {"steady_state": steady_state}
+        validate: dict = {"omegas": [1.6]}
+        if steady_state is None:  # the sweep path too (the transient's would take 10 s)
+            validate["sweep"] = {"points": 2, "omega_range": [1.55, 1.6]}
         study = pg.study_from_dict({
             "name": "printed module",
             "model": {"parameter_set": "sun_hu_2003", "overrides": {"module": "0.25 mm"}},
             "solver": {"hbm": {"enabled": False}, "linear": {"points": 10}, "integrator": integrator},
             "outputs": ["X_sd1"],
-            "studies": [{"name": "e", "parameter": "e", "values": [0.2], "validate": {"omegas": [1.6]}}],
+            "studies": [{"name": "e", "parameter": "e", "values": [0.2], "validate": validate}],
             "report": {"output": str(tmp_path / f"out-{steady_state}")},
         })
         case = pg.run(study, jobs=1, progress=False).study("e")[0]
         assert case.status == "ok", case.message
-        points = case.data["integrator"]["points"]
-        return bool(points["periodic"][0]), float(points["amplitude"]["X_sd1"][0])
+        data = case.data["integrator"]
+        if steady_state is None:
+            assert all(data[f"sweep_{d}"]["periodic"].all() for d in ("up", "down"))
+        return bool(data["points"]["periodic"][0]), float(data["points"]["amplitude"]["X_sd1"][0])
 
     default, transient = run(None), run("transient")
     assert default[0] and not transient[0]
