@@ -241,7 +241,7 @@ Piece trace(Tracer& tr, Eigen::VectorXd z, Eigen::VectorXd t, const TraceLimits&
       ds = std::max(std::min(next, ds * 0.9), o.min_step);
       continue;
     }
-    if (excess > 0.5 * 0.8 || corner) flags |= kSharpTurn;
+    if (excess > 0.5 * 0.8 || corner) flags |= kSharpTurn;  // half step_factor's target
     flags |= cut_flags;
     // Only a fold on the way counts; a fold certified later keeps it.
     if (o.locate_folds && (flags & kFoldInside)) {
