@@ -76,7 +76,7 @@ enum IntervalFlag : int {
   // The step measures (tangent angle, predictor-corrector distance,
   // contraction: tracer.cpp's excess) above half the step control's target
   // of 0.8 of their limits, or a corner: the branch, not max_step, set the
-  // step (98 + 23 of the 246 intervals of the baseline gear pair).
+  // step (126 of the 246 intervals of the baseline gear pair).
   kSharpTurn = 1,
   kSignatureChange = 2,  // the residual's Signature changed
   kStepCut = 4,          // a step was rejected before this one was accepted
