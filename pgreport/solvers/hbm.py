@@ -97,7 +97,11 @@ class StabilitySettings:
     method: str = _STABILITY_DEFAULTS.method.name  # or "hill" (Hill's method)
     tolerance: float = _STABILITY_DEFAULTS.tolerance
     monodromy_samples: int = _STABILITY_DEFAULTS.monodromy_samples
-    #: Coarse monodromy first, kept where its verdict is clear (0: off).
+    #: Branch points: a coarse monodromy first (pieces per period), kept
+    #: where its verdict is clear (hill.hpp's verdict_is_robust); there the
+    #: multipliers are within ~2e-4 relative (planetary e = 2: 1.5e-4, the
+    #: leading one 7.5e-5), else those of ``monodromy_samples``.  0: off
+    #: (every point as accurate as ``solve``'s, ~2x the stability time).
     screening_samples: int = _STABILITY_DEFAULTS.screening_samples
     screening_margin: float = _STABILITY_DEFAULTS.screening_margin
 
