@@ -150,17 +150,20 @@ void HarmonicBalance::deflection_polynomial(const Eigen::Ref<const Eigen::Vector
 
 void HarmonicBalance::exact_forces(double omega, double eps, bool jacobian) {
   const int H = harmonics(), D = delta_degree_, K = kappa_degree_, P = D + K;
-  const int Qmax = P + 2 * H, N = basis_.samples();
+  const int Qmax = P + 2 * H;
   const double two_pi = 2.0 * M_PI;
   for (int j = 0; j < elements_; ++j) {
     const double b = system_.half_gaps()[j];
     auto c = delta_poly_.col(j);
     deflection_polynomial(modal_.col(j), eps, j, c);
     // Crossings of +-b, the dips between samples included.
-    cuts_.clear();
-    if (b > 0.0) {
-      level_crossings::append(c, D, b, delta_.col(j), &cuts_);
-      std::sort(cuts_.begin(), cuts_.end());
+    std::vector<double>& cuts = cuts_[static_cast<size_t>(j)];
+    if (!reuse_cuts_) {
+      cuts.clear();
+      if (b > 0.0) {
+        level_crossings::append(c, D, b, delta_.col(j), &cuts);
+        std::sort(cuts.begin(), cuts.end());
+      }
     }
     cd T[64];  // residual integrals, r = 0..H (H <= 63 checked in IsValid)
     cd W[128];  // contact averages of k e^{-i p phi}, p = 0..2H
@@ -178,10 +181,10 @@ void HarmonicBalance::exact_forces(double omega, double eps, bool jacobian) {
       crossing_mult_.setZero();
       crossing_deps_.setZero();
     }
-    const int segments = cuts_.empty() ? 1 : static_cast<int>(cuts_.size());
+    const int segments = cuts.empty() ? 1 : static_cast<int>(cuts.size());
     for (int g = 0; g < segments; ++g) {
-      const double a = cuts_.empty() ? 0.0 : cuts_[g];
-      const double e = cuts_.empty() ? two_pi : (g + 1 < segments ? cuts_[g + 1] : cuts_[0] + two_pi);
+      const double a = cuts.empty() ? 0.0 : cuts[g];
+      const double e = cuts.empty() ? two_pi : (g + 1 < segments ? cuts[g + 1] : cuts[0] + two_pi);
       double sgn = 0.0;  // b = 0: f = delta everywhere
       if (b > 0.0) {
         const double mid = segment_value(c, D, j, a, e);
@@ -226,7 +229,7 @@ void HarmonicBalance::exact_forces(double omega, double eps, bool jacobian) {
           for (int p1 = -K; p1 <= K; ++p1) W[p] += kappa_poly_(p1 + K, j) * integ_[p1 - p + Qmax];
         }
       }
-      if (damper) exact_damper_segment(j, c, a, e, !cuts_.empty(), omega, jacobian, deps, Td, Wd, Ed);
+      if (damper) exact_damper_segment(j, c, a, e, !cuts.empty(), omega, jacobian, deps, Td, Wd, Ed);
     }
     if (damper) {
       // The damper's force is Omega times switched_coef_ (dR/dOmega).

@@ -192,7 +192,8 @@ HarmonicBalance::HarmonicBalance(const System& system, const HbmOptions& options
   prod_exc_.resize(2 * (D + Kd) + 1);
   exact_deps_ = Eigen::MatrixXd::Zero(nc_, m);
   integ_.resize(2 * (D + Kd + 2 * H) + 1);
-  cuts_.reserve(static_cast<size_t>(4 * basis_.samples()));
+  cuts_.assign(static_cast<size_t>(m), {});
+  for (std::vector<double>& c : cuts_) c.reserve(static_cast<size_t>(4 * basis_.samples()));
 }
 
 double HarmonicBalance::omega_at(double lambda) const {
@@ -221,7 +222,10 @@ bool HarmonicBalance::Evaluate(const double* z, double* r, double* jac) {
   delta_.noalias() = basis_.synthesis().transpose() * modal_;
   delta_ -= eps * excitation_samples_;
   if (options_.force_model == ForceModel::kExactQuadrature) {
+    const Eigen::Map<const Eigen::VectorXd> zv(z, nx + 1);
+    reuse_cuts_ = cuts_z_.size() == zv.size() && cuts_z_ == zv;
     exact_forces(omega, eps, jac != nullptr);
+    cuts_z_ = zv;
     return finish_coefficient_forces(z, r, jac, omega, eps);
   }
   for (int j = 0; j < elements_; ++j) {

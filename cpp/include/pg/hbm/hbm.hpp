@@ -237,7 +237,13 @@ class HarmonicBalance final : public ParametricResidual {
   Eigen::VectorXcd prod_exc_;    // kappa * e_j, same degree (d/d eps, exact)
   Eigen::MatrixXd exact_deps_;   // nc x m: Galerkin coefficients of k_j chi_contact e_j
   Eigen::VectorXcd integ_;       // integrals of e^{i q phi} over a segment
-  std::vector<double> cuts_;     // crossing phases of one element
+  // Crossing phases per element, sorted, and the z they were found at:
+  // Ceres evaluates the Jacobian at the point whose residual it has just
+  // accepted, and the crossings there are the same (the search is ~1/3 of
+  // an evaluation on the gear pair).
+  std::vector<std::vector<double>> cuts_;
+  Eigen::VectorXd cuts_z_;
+  bool reuse_cuts_ = false;
   int delta_degree_ = 0;
   int kappa_degree_ = 0;
   Eigen::MatrixXd dlam_;     // dofs x nc: dR/dlambda before the strided copy
