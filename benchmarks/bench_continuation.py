@@ -128,35 +128,54 @@ def nlvib_continuation(hb: GearPairHB, ds: float = NLVIB_STEP, max_points: int =
     return np.array(points), folds, solves
 
 
-def gear_pair_benchmark(repeats: int = 3) -> None:
-    model = pg.GearPairModel(zeta=ZETA, Fm=FM, Fa=FA)
-    ours, ours_cpu = [], []
+def _ours(model, repeats: int):
+    """Best wall and CPU time of `repeats` default branches, and the branch."""
+    wall, cpu = [], []
     for _ in range(repeats):
         t0, c0 = time.perf_counter(), time.process_time()
         b = pg.hbm.continuation(model, RANGE, harmonics=7)
-        ours.append(time.perf_counter() - t0)
-        ours_cpu.append(time.process_time() - c0)
-    t_ours = min(ours)
-    hb = GearPairHB(7, 128)
+        wall.append(time.perf_counter() - t0)
+        cpu.append(time.process_time() - c0)
+    return min(wall), min(cpu), b
+
+
+def _nlvib(hb):
     t0, c0 = time.perf_counter(), time.process_time()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)  # fsolve's progress warnings at AFT corners
-        pts, nl_folds, solves = nlvib_continuation(hb)
-    t_nl = time.perf_counter() - t0
-    # CPU time too: on a loaded machine it is the steadier of the two.
-    cpu_ratio = (time.process_time() - c0) / min(ours_cpu)
+        pts, folds, _ = nlvib_continuation(hb)
+    return time.perf_counter() - t0, time.process_time() - c0, pts, folds
+
+
+def gear_pair_benchmark(repeats: int = 3, rounds: int = 3) -> None:
+    """Rounds of (ours, best of `repeats`; the NLvib algorithm once), the
+    ratio taken within each round: this machine's speed changes by 2x
+    within seconds, and a ratio of two runs seconds apart inherits that."""
+    model = pg.GearPairModel(zeta=ZETA, Fm=FM, Fa=FA)
+    hb = GearPairHB(7, 128)
+    measured = []
+    for _ in range(rounds):
+        t_ours, c_ours, b = _ours(model, repeats)
+        t_nl, c_nl, pts, nl_folds = _nlvib(hb)
+        measured.append((t_ours, c_ours, t_nl, c_nl))
+    wall_ratios = sorted(t_nl / t_ours for t_ours, _, t_nl, _ in measured)
+    cpu_ratios = sorted(c_nl / c_ours for _, c_ours, _, c_nl in measured)
+    t_ours = min(m[0] for m in measured)
     d = b.diagnostics
     print(f"baseline gear pair (zeta {ZETA}, Fm {FM}, Fa {FA}), Omega {RANGE[0]}..{RANGE[1]}, H = 7:")
-    print(f"  ours (defaults: adaptive step, stability, certification): {t_ours * 1e3:.0f} ms (best of {repeats}), "
+    print(f"  ours (defaults: adaptive step, stability, certification): "
+          f"{', '.join(f'{m[0] * 1e3:.0f}' for m in measured)} ms (best of {repeats}, per round), "
           f"{len(b)} points, {len(b.folds)} folds, rejected {d['rejected_steps']}, refined intervals "
           f"{d['intervals_refined']}, certified {d['certified']}, stop {b.stop_reason}")
     print(f"  NLvib algorithm (numpy/SciPy: fixed ds {NLVIB_STEP}, fsolve, analytic Jacobian, N = 128, no stability): "
-          f"{t_nl:.2f} s, {len(pts)} points, {len(nl_folds)} folds")
+          f"{', '.join(f'{m[2]:.2f}' for m in measured)} s per round, {len(pts)} points, {len(nl_folds)} folds")
     print(f"  folds ours  : {', '.join(f'{f.omega:.4f}' for f in b.folds)}")
     print(f"  folds NLvib : {', '.join(f'{w:.4f}' for w in nl_folds)} (AFT corners add zigzag pairs)")
-    print(f"  CPU time: ours {min(ours_cpu) * 1e3:.0f} ms, ratio {cpu_ratio:.0f}x")
-    print(f"  speed-up vs the NLvib algorithm in numpy: {t_nl / t_ours:.0f}x; vs NLvib on Octave "
-          f"(2.1-5.5 s on this machine, issue 9): {2.1 / t_ours:.0f}x-{5.5 / t_ours:.0f}x (goal >= 100x)")
+    print(f"  ratio within each round: wall {', '.join(f'{r:.0f}x' for r in wall_ratios)}; "
+          f"CPU {', '.join(f'{r:.0f}x' for r in cpu_ratios)}")
+    print(f"  speed-up vs the NLvib algorithm in numpy: median {wall_ratios[len(wall_ratios) // 2]:.0f}x; "
+          f"vs NLvib on Octave (2.1-5.5 s on this machine, issue 9): {2.1 / t_ours:.0f}x-{5.5 / t_ours:.0f}x "
+          f"from our best time (goal >= 100x)")
 
 
 def planetary_benchmark() -> None:
