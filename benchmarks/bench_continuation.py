@@ -184,8 +184,11 @@ def planetary_benchmark() -> None:
     model = pg.PlanetaryModel()
     b, cpu = branch_benchmark(model)
     print(f"  diagnostics: {b.diagnostics}")
-    for lyapunov, what in ((True, "as studies run it: Lyapunov exponent where the motion does not settle"),
-                           (False, "steady states only: lyapunov=False")):
+    sweeps = ((True, "as studies run it: Lyapunov exponent where the motion does not settle"),
+              (False, "steady states only: lyapunov=False"))
+    for k, (lyapunov, what) in enumerate(sweeps):
+        if k:  # the branch again, next to this sweep (the machine's speed drifts)
+            b, cpu = branch_benchmark(model)
         wall, sweep_cpu, periodic = integrator_sweep(model, len(b), lyapunov=lyapunov)
         print(f"integrator sweep, {what} ({len(b)} points, {periodic:.0%} T-periodic): {wall:.1f} s wall, "
               f"{sweep_cpu:.1f} s CPU; HBM branch vs sweep: {wall / b.timings['wall']:.0f}x wall, "
