@@ -101,7 +101,7 @@ class StabilitySettings:
     #: where its verdict is clear (hill.hpp's verdict_is_robust); there the
     #: multipliers are within ~2e-4 relative (planetary e = 2: 1.5e-4, the
     #: leading one 7.5e-5), else those of ``monodromy_samples``.  0: off
-    #: (every point as accurate as ``solve``'s, ~2x the stability time).
+    #: (every point as accurate as ``solve``'s, 2-3x the stability time).
     screening_samples: int = _STABILITY_DEFAULTS.screening_samples
     screening_margin: float = _STABILITY_DEFAULTS.screening_margin
 

@@ -148,7 +148,7 @@ void HarmonicBalance::deflection_polynomial(const Eigen::Ref<const Eigen::Vector
   }
 }
 
-void HarmonicBalance::exact_forces(double omega, double eps, bool jacobian) {
+void HarmonicBalance::exact_forces(double omega, double eps, bool jacobian, bool same_point) {
   const int H = harmonics(), D = delta_degree_, K = kappa_degree_, P = D + K;
   const int Qmax = P + 2 * H;
   const double two_pi = 2.0 * M_PI;
@@ -158,7 +158,7 @@ void HarmonicBalance::exact_forces(double omega, double eps, bool jacobian) {
     deflection_polynomial(modal_.col(j), eps, j, c);
     // Crossings of +-b, the dips between samples included.
     std::vector<double>& cuts = cuts_[static_cast<size_t>(j)];
-    if (!reuse_cuts_) {
+    if (!same_point) {
       cuts.clear();
       if (b > 0.0) {
         level_crossings::append(c, D, b, delta_.col(j), &cuts);

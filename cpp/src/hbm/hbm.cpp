@@ -223,8 +223,7 @@ bool HarmonicBalance::Evaluate(const double* z, double* r, double* jac) {
   delta_ -= eps * excitation_samples_;
   if (options_.force_model == ForceModel::kExactQuadrature) {
     const Eigen::Map<const Eigen::VectorXd> zv(z, nx + 1);
-    reuse_cuts_ = cuts_z_.size() == zv.size() && cuts_z_ == zv;
-    exact_forces(omega, eps, jac != nullptr);
+    exact_forces(omega, eps, jac != nullptr, cuts_z_.size() == zv.size() && cuts_z_ == zv);
     cuts_z_ = zv;
     return finish_coefficient_forces(z, r, jac, omega, eps);
   }

@@ -158,7 +158,8 @@ class HarmonicBalance final : public ParametricResidual {
   void describing_forces(double eps, bool jacobian);
   // Element forces by exact quadrature (ForceModel 3); delta_ must hold the
   // deflection samples.  Same outputs as describing_forces.
-  void exact_forces(double omega, double eps, bool jacobian);
+  // same_point: z is that of the last evaluation, whose crossings (cuts_) are reused.
+  void exact_forces(double omega, double eps, bool jacobian, bool same_point);
   // Exact-quadrature share of a damper that acts only in contact, over one
   // contact segment [a, e] of element j (poly c: delta_j): residual
   // integrals into td, contact averages into wd, d/d eps integrals into ed,
@@ -243,7 +244,6 @@ class HarmonicBalance final : public ParametricResidual {
   // an evaluation on the gear pair).
   std::vector<std::vector<double>> cuts_;
   Eigen::VectorXd cuts_z_;
-  bool reuse_cuts_ = false;
   int delta_degree_ = 0;
   int kappa_degree_ = 0;
   Eigen::MatrixXd dlam_;     // dofs x nc: dR/dlambda before the strided copy
