@@ -216,6 +216,50 @@ def test_auto_from_rest_shoots_early_and_lands_where_the_transient_does(zeta: fl
     assert integrate.steady_state(pg.GearPairModel(zeta=zeta), 1.8, method="auto").transient_periods <= 3
 
 
+def test_auto_measures_near_against_the_orbits_size_not_its_poincare_point() -> None:
+    # zeta = 0.02, Omega = 0.6: the orbit's states span 1.49 over the period,
+    # but its Poincare point is 0.066 from the origin.  Auto accepts a shot
+    # once the transient is within 5 % of the orbit's size and moves by its
+    # linearised map: after 12 periods here (measured against |x*| it waited
+    # 28).  It must still land where the transient from rest does.
+    g = pg.GearPairModel(zeta=0.02)
+    au = integrate.steady_state(g, 0.6, method="auto")
+    tr = integrate.steady_state(g, 0.6, **TIGHT)
+    assert au.method == "shooting" and au.transient_periods <= 16, au.message
+    assert np.abs(au.start_state).max() < 0.1 and au.peak_to_peak["x"] > 1.0
+    assert au.period_multiple == tr.period_multiple == 1
+    assert _rel(au.amplitude, tr.amplitude) <= 1e-6
+
+
+@pytest.mark.parametrize("model", [pg.GearPairModel(zeta=0.01), pg.GearPairModel(zeta=0.02, Fm=0.2, Fa=0.1),
+                                   pg.GearPairModel(zeta=0.1, Fm=0.05, Fa=0.2)],
+                         ids=["zeta0.01", "zeta0.02_Fm0.2", "zeta0.1_Fa0.2"])
+def test_auto_from_rest_lands_where_the_transient_does_across_the_range(model: pg.GearPairModel) -> None:
+    # Auto's basin test (near the orbit, moving by its linearised map) on a
+    # grid over Omega 0.3-2.0 that crosses every band of coexisting orbits
+    # of these cases: at each periodic point the same period and amplitude
+    # as the transient from rest (coexisting attractors differ by O(1); the
+    # default transient is within ~1e-7).  Checked once on 376 points of six
+    # cases (these three and the baseline, zeta 0.02 and zeta 0.03 Fm 0.3):
+    # no point differs.  Where the transient finds no period (the third
+    # case is chaotic over most of the range) auto must not find one either.
+    periodic = shot = 0
+    for w in np.linspace(0.3, 2.0, 35):
+        tr = integrate.steady_state(model, w)
+        au = integrate.steady_state(model, w, method="auto")
+        assert au.periodic == tr.periodic, (w, tr.message, au.message)
+        if not tr.periodic:
+            continue
+        assert au.period_multiple == tr.period_multiple, (w, au.message)
+        assert _rel(au.amplitude, tr.amplitude) <= 1e-5, (w, au.message)
+        periodic += 1
+        shot += au.method == "shooting"
+    # Not vacuous: most points are shot (at zeta = 0.01 the rest are P = 3
+    # and P = 4 attractors beside a stable 1-periodic orbit Newton finds,
+    # which auto rightly refuses).
+    assert periodic >= 10 and shot >= 0.6 * periodic
+
+
 def test_auto_does_not_jump_to_a_coexisting_attractor() -> None:
     # zeta = 0.01, Omega = 1.4: a stable 1-periodic orbit coexists with the
     # 3-periodic attractor the transient from rest settles on; Newton from a

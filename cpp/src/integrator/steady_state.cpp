@@ -86,6 +86,7 @@ int detect_period(const std::vector<Eigen::VectorXd>& history, int k,
 struct Window {
   Eigen::MatrixXd outputs, deflections;
   Eigen::MatrixXd mode_time;  // elements x 3: time in modes -1, 0, +1
+  Eigen::VectorXd state_min, state_max;  // per state over the samples
   long next = 0, end = 0;
 };
 
@@ -170,7 +171,8 @@ class Transient {
   int run(int last, double& residual) {
     for (int k = done_ + 1; k <= last; ++k) {
       integ_.reset(0.0, y_, h_);
-      const IntegrationStatus st = integ_.advance(period_);
+      range_min_ = range_max_ = y_;
+      const IntegrationStatus st = integ_.advance(period_, track_range_);
       h_ = integ_.step_size();
       if (st != IntegrationStatus::kSuccess) {
         failed_ = true;
@@ -199,6 +201,9 @@ class Transient {
   const Eigen::VectorXd& back(int P) const { return history_[history_.size() - 1 - P]; }
   const IntegrationCounters& counters() const { return integ_.counters(); }
   double rhs_seconds() const { return ode_.rhs_seconds(); }
+  // The largest peak-to-peak state over the last period, from the step
+  // ends (the transient's current size in state space).
+  double last_range() const { return (range_max_ - range_min_).maxCoeff(); }
 
  private:
   const SteadyStateOptions& o_;
@@ -207,6 +212,12 @@ class Transient {
   RkIntegrator integ_;
   Eigen::VectorXd y_;
   std::vector<Eigen::VectorXd> history_;
+  Eigen::VectorXd range_min_, range_max_;
+  const RkIntegrator::Observer track_range_ = [this](RkIntegrator& integ, double, double) {
+    const auto y = integ.y().head(y_.size());
+    range_min_ = range_min_.cwiseMin(y);
+    range_max_ = range_max_.cwiseMax(y);
+  };
   double h_ = 0.0;
   int done_ = 0;
   bool failed_ = false;
@@ -236,6 +247,8 @@ void sample_steady_window(const System& system, double omega, int periods,
   w.outputs.setZero(system.num_outputs(), static_cast<long>(N) * periods);
   w.deflections.setZero(m, static_cast<long>(N) * periods);
   w.mode_time.setZero(m, 3);
+  w.state_min = res.start_state;
+  w.state_max = res.start_state;
   res.poincare.setZero(2 * n, periods + 1);
   res.poincare.col(0) = res.start_state;
   Eigen::VectorXd ys(ode.size());
@@ -248,6 +261,8 @@ void sample_steady_window(const System& system, double omega, int periods,
       if (t > t1) break;
       integ.interpolate(t, ys);
       w.outputs.col(w.next) = system.outputs(ys.head(n), omega * t);
+      w.state_min = w.state_min.cwiseMin(ys.head(2 * n));
+      w.state_max = w.state_max.cwiseMax(ys.head(2 * n));
       ode.deflections(t, ys, w.deflections.col(w.next));
       ++w.next;
     }
@@ -281,6 +296,7 @@ void sample_steady_window(const System& system, double omega, int periods,
   res.final_state = y.head(2 * n);
   res.outputs = std::move(w.outputs);
   res.deflections = std::move(w.deflections);
+  res.state_range = w.state_max - w.state_min;
   res.events = ode.events();
   contact_statistics(system, o, w.mode_time, res);
   output_statistics(o, periods, res);
@@ -385,21 +401,29 @@ void add_newton(const NewtonOutcome& nw, SteadyStateResult& res) {
 // linearised P-period map about the orbit x* (monodromy M):
 // y_{k-P} - x* = (M - I)^-1 (y_k - y_{k-P}) within 10 %.  Then the transient
 // is already near x*, in its basin, and x* is the attractor it goes to, not
-// a coexisting one Newton jumped to.
+// a coexisting one Newton jumped to.  `size` is the orbit's extent in state
+// space (its largest peak-to-peak state over the period, at least |x*|):
+// the Poincare point x* alone can lie near the origin of an orbit of O(1)
+// amplitude, and "near" measured against |x*| then asked the transient to
+// be within a fraction of a percent of the orbit's size.
 bool transient_heads_to(const Transient& tr, int P, const Eigen::VectorXd& x,
-                        const Eigen::MatrixXd& M) {
+                        const Eigen::MatrixXd& M, double size) {
   if (tr.done() < P || M.size() == 0) return tr.done() < 1;
   const Eigen::VectorXd& yk = tr.state();
   const Eigen::VectorXd& yp = tr.back(P);
   const Eigen::MatrixXd A = M - Eigen::MatrixXd::Identity(M.rows(), M.cols());
   const Eigen::VectorXd predicted = A.partialPivLu().solve(yk - yp);
   const Eigen::VectorXd actual = yp - x;
-  const double scale = std::max(x.lpNorm<Eigen::Infinity>(), 1e-12);
+  const double scale = std::max({x.lpNorm<Eigen::Infinity>(), size, 1e-12});
   if (actual.lpNorm<Eigen::Infinity>() <= 1e-9 * scale) return true;  // already there
   // Near: within 5 % of the orbit's size, where the piecewise-linear field
   // is close to its linearisation (a far transient can still switch basin).
   return actual.lpNorm<Eigen::Infinity>() <= 0.05 * scale &&
          (predicted - actual).lpNorm<Eigen::Infinity>() <= 0.1 * actual.lpNorm<Eigen::Infinity>();
+}
+
+double orbit_size(const SteadyStateResult& orbit) {
+  return orbit.state_range.size() > 0 ? orbit.state_range.maxCoeff() : 0.0;
 }
 
 // Auto: shooting after transients of growing length (a quick shot as soon
@@ -413,7 +437,8 @@ constexpr int kAutoAttempts = 4;
 // A transient that is already nearly periodic (a sweep continuing from the
 // previous point's orbit, or a well damped start) needs no long transient:
 // the first period map that moves the state by less than kQuickMove of its
-// size is shot from at once (accepted as far as transient_heads_to accepts
+// size (|y|, or the state's peak-to-peak over that period if larger) is
+// shot from at once (accepted as far as transient_heads_to accepts
 // the transient from the orbit).  When that quick shot is not accepted,
 // auto goes on as from any start: the configured transient, then longer
 // ones.
@@ -436,7 +461,7 @@ int repeat_period(const SteadyStateResult& orbit, int P, double tol) {
 }
 
 bool near_periodic(const Transient& tr) {
-  const double scale = std::max(tr.state().lpNorm<Eigen::Infinity>(), 1e-12);
+  const double scale = std::max({tr.state().lpNorm<Eigen::Infinity>(), tr.last_range(), 1e-12});
   return (tr.state() - tr.previous()).lpNorm<Eigen::Infinity>() <= kQuickMove * scale;
 }
 
@@ -484,7 +509,7 @@ ShotVerdict shoot_periods(const System& system, double omega, const SteadyStateO
       }
     }
     orbit = ShotOrbit{P, nw.x, nw.message};
-    if (nw.converged && shot.stable && transient_heads_to(tr, P, nw.x, shot.monodromy)) {
+    if (nw.converged && shot.stable && transient_heads_to(tr, P, nw.x, shot.monodromy, orbit_size(shot))) {
       return ShotVerdict::kAccepted;
     }
     const bool flip = nw.converged && known && !shot.stable &&
@@ -563,7 +588,7 @@ bool auto_shoot(const System& system, double omega, const SteadyStateOptions& o,
       found = tr.run(tr.done() + 1, res.residual);
       if (found > 0) note.clear();  // the transient settled first: no shooting to report
       if (found > 0 || tr.failed()) return false;
-      if (transient_heads_to(tr, orbit.period, orbit.start, shot.monodromy)) {
+      if (transient_heads_to(tr, orbit.period, orbit.start, shot.monodromy, orbit_size(shot))) {
         return accept_orbit(system, omega, o, tr, orbit, shot);
       }
     }

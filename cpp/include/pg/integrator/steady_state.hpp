@@ -95,6 +95,7 @@ struct SteadyStateResult {
   Eigen::MatrixXd outputs;      // outputs x samples
   Eigen::MatrixXd deflections;  // elements x samples (delta_j)
   Eigen::MatrixXd poincare;     // states x (sampled_periods + 1)
+  Eigen::VectorXd state_range;  // per state: max - min over the samples
   // Per output over the window (empty if it failed or is not finite):
   // minimum, maximum, and the one-sided phasors at output_orders x Omega,
   // y = Re(sum_k Y_k e^{i k Omega tau}), column 0 the mean.  The orders run
