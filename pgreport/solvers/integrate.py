@@ -126,12 +126,13 @@ class SteadyStateOptions:
 
     ``method``: "transient" (the above), "shooting" (Newton on the period map
     from a short transient, ``shooting``), or "auto" (short transient, then
-    shooting: as soon as one period moves the state by less than 5 % (after
-    one period from a sweep's previous orbit, after 2-12 from rest on the
-    gear pair at zeta = 0.05), else after ``transient_periods``; P = 2, 4, ... when the
-    orbit found is unstable by a flip; a stable orbit is taken once the
-    transient is near it, judged with the orbit's own multipliers; the full
-    transient if Newton fails or finds an unstable orbit).
+    shooting: as soon as one period moves the state by less than 5 % of its
+    size (after one period from a sweep's previous orbit, after 2-12 from
+    rest on the gear pair at zeta = 0.05), else after ``transient_periods``;
+    P = 2, 4, ... when the orbit found is unstable by a flip; a stable orbit
+    is taken once the transient is within 5 % of the orbit's size (its
+    largest peak-to-peak state) and moves by the orbit's linearised period
+    map; the full transient if Newton fails or finds an unstable orbit).
     ``lyapunov``: the largest Lyapunov exponent per excitation period,
     ln|mu_max| / P for periodic motion, tangent dynamics over
     ``lyapunov_periods`` (after ``lyapunov_warmup``) otherwise.
