@@ -166,6 +166,9 @@ class Transient {
     ode_.set_profiling(o.profile_rhs);
     ode_.classify(0.0, y0);
   }
+  // track_range_ refers to this object: no copies.
+  Transient(const Transient&) = delete;
+  Transient& operator=(const Transient&) = delete;
 
   // Periods up to `last` (total); the detected period multiple or 0.
   int run(int last, double& residual) {
