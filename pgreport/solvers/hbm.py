@@ -99,9 +99,11 @@ class StabilitySettings:
     monodromy_samples: int = _STABILITY_DEFAULTS.monodromy_samples
     #: Branch points: a coarse monodromy first (pieces per period), kept
     #: where its verdict is clear (hill.hpp's verdict_is_robust); there the
-    #: multipliers are within ~2e-4 relative (planetary e = 2: 1.5e-4, the
-    #: leading one 7.5e-5), else those of ``monodromy_samples``.  0: off
-    #: (every point as accurate as ``solve``'s, 2-3x the stability time).
+    #: multipliers are within ~2e-4 relative at H = 7 (planetary e = 2:
+    #: 1.5e-4, the leading one 7.5e-5) and ~1e-3 at H = 15 (e = 4: 9.9e-4 at
+    #: |mu| = 2.8; within 0.1 of the unit circle 9.4e-5), else those of
+    #: ``monodromy_samples``.  0: off (every point as accurate as
+    #: ``solve``'s, 2-3x the stability time).
     screening_samples: int = _STABILITY_DEFAULTS.screening_samples
     screening_margin: float = _STABILITY_DEFAULTS.screening_margin
 
