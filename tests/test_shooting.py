@@ -384,3 +384,19 @@ def test_brief_separations_between_steps_are_found() -> None:
     assert loose.events == tight.events
     assert all(e["contact_loss"] == 1 for e in tight.events.values())
     assert loose.amplitude["X_sd1"] == pytest.approx(tight.amplitude["X_sd1"], rel=1e-7)
+
+
+def test_newton_at_the_noise_floor_stops_without_a_line_search() -> None:
+    # Gear pair, Omega = 0.6 at the default rtol 1e-9: the period map's
+    # residual cannot fall below ~5e-10 (integration error).  With tol 1e-11
+    # the first fresh Newton step from the converged orbit fails to decrease
+    # it, and Newton accepts the noise floor at once instead of halving the
+    # step six times (one period map each: 2238 RHS calls before, against
+    # 572 for the plain solve at tol 1e-9).  The orbit is still the orbit.
+    g = pg.GearPairModel()
+    ref = shooting.solve(g, 0.6, **TIGHT)
+    plain = shooting.solve(g, 0.6, guess=ref.start_state, lyapunov=False)
+    floor = shooting.solve(g, 0.6, guess=ref.start_state, tol=1e-11, lyapunov=False)
+    assert floor.status == "periodic" and "noise floor" in floor.message, floor.message
+    assert floor.rhs_evaluations <= 1.5 * plain.rhs_evaluations
+    assert _rel(floor.amplitude, ref.amplitude) <= 1e-6

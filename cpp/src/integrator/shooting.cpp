@@ -139,6 +139,10 @@ NewtonOutcome shoot_newton(const System& system, double omega, const Eigen::Vect
         accepted = true;
         break;
       }
+      // At the noise floor a fresh Newton step that does not decrease the
+      // residual meets the integration's own error: shorter steps only
+      // sample that noise (one period map each, six more down to 1/64).
+      if (fresh && cur.r <= 100.0 * s.tol) break;
       alpha *= 0.5;
     }
     ++out.iterations;
