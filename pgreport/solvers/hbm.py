@@ -302,8 +302,15 @@ def _options(model, harmonics: int, samples: int, subharmonic: int, output_sampl
     return o
 
 
+def _stability(s) -> tuple[bool, str]:
+    """(stable, instability kind) of a core solution; where its stability
+    is unknown (not computed, or the eigensolver failed): (False, "")."""
+    return (bool(s.stable), s.instability) if s.stability_computed else (False, "")
+
+
 def _point(model, s) -> Point:
     names, meshes = model.output_names, model.mesh_names
+    stable, instability = _stability(s)
     coeffs = np.asarray(s.output_coefficients)
     return Point(
         omega=float(s.omega), excitation_scale=float(s.excitation_scale),
@@ -312,8 +319,7 @@ def _point(model, s) -> Point:
         mean=dict(zip(names, np.asarray(s.mean).tolist())),
         coefficients={n: coeffs[k].copy() for k, n in enumerate(names)},
         regime=dict(zip(meshes, s.regime)),
-        stable=bool(s.stable) if s.stability_computed else False,
-        instability=s.instability if s.stability_computed else "",
+        stable=stable, instability=instability,
         floquet_multipliers=np.asarray(s.floquet_multipliers),
         converged=bool(s.converged), iterations=int(s.iterations),
         residual_norm=float(s.residual_norm), message=s.message, z=np.asarray(s.z),
@@ -389,9 +395,10 @@ def _replace(settings: ContinuationSettings, **changes) -> ContinuationSettings:
 def _columns(sols: list, outputs: int, harmonics: int, dofs: int) -> dict[str, Any]:
     """The branch's per-point arrays straight from the core's solutions
     (as _point reads them; a Point per point cost a gear-pair branch ~4 ms,
-    a tenth of its time).  Stability unknown: stable False, no kind."""
+    a tenth of its time)."""
     n = len(sols)
     known = np.array([s.stability_computed for s in sols], dtype=bool)
+    stability = [_stability(s) for s in sols]
     coefficients = 2 * harmonics + 1  # [y0, a1, b1, ..., aH, bH]
     unknowns = dofs * coefficients + 1  # [coefficients; lambda]
 
@@ -406,9 +413,9 @@ def _columns(sols: list, outputs: int, harmonics: int, dofs: int) -> dict[str, A
         "mean": stack([s.mean for s in sols], (outputs,)),
         "coefficients": stack([s.output_coefficients for s in sols], (outputs, coefficients)),
         "regime": [s.regime for s in sols],
-        "stable": np.array([bool(s.stable) for s in sols], dtype=bool) & known,
+        "stable": np.array([stable for stable, _ in stability], dtype=bool),
         "stability_known": known,
-        "instability": np.array([s.instability if k else "" for s, k in zip(sols, known)], dtype=object),
+        "instability": np.array([kind for _, kind in stability], dtype=object),
         "floquet_multipliers": [np.asarray(s.floquet_multipliers) for s in sols],
         "iterations": np.array([s.iterations for s in sols], dtype=int),
         "residual_norm": np.array([s.residual_norm for s in sols], dtype=float),

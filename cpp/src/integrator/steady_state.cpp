@@ -175,7 +175,9 @@ class Transient {
     for (int k = done_ + 1; k <= last; ++k) {
       integ_.reset(0.0, y_, h_);
       range_min_ = range_max_ = y_;
-      const IntegrationStatus st = integ_.advance(period_, track_range_);
+      // Only auto reads the range (near_periodic): no observer otherwise.
+      const IntegrationStatus st =
+          integ_.advance(period_, o_.method == SteadyMethod::kAuto ? track_range_ : nullptr);
       h_ = integ_.step_size();
       if (st != IntegrationStatus::kSuccess) {
         failed_ = true;
@@ -204,8 +206,10 @@ class Transient {
   const Eigen::VectorXd& back(int P) const { return history_[history_.size() - 1 - P]; }
   const IntegrationCounters& counters() const { return integ_.counters(); }
   double rhs_seconds() const { return ode_.rhs_seconds(); }
-  // The largest peak-to-peak state over the last period, from the step
-  // ends (the transient's current size in state space).
+  // The largest peak-to-peak state over the last period, from the states
+  // at its step boundaries (the observer sees each step's start); the
+  // transient's current size in state space.  Tracked for the auto method
+  // only, 0 otherwise.
   double last_range() const { return (range_max_ - range_min_).maxCoeff(); }
 
  private:
