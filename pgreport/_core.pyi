@@ -1176,6 +1176,7 @@ class StabilityOptions:
         ...
 class CorrectorOptions:
     dense_solver: DenseSolver
+    newton_first: bool
     def __init__(self) -> None:
         ...
     @property
@@ -1382,6 +1383,9 @@ class HbmSolution:
     def z(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         ...
 class HbmBranch:
+    @property
+    def columns(self) -> dict:
+        ...
     @property
     def continuation_seconds(self) -> float:
         ...

@@ -36,19 +36,18 @@ def crossings(omega: np.ndarray, at: float, *, mask: np.ndarray | None = None, r
     pairs across a ``segment`` change and the pair indices in ``skip`` are
     left out; pairs of equal Omega are skipped (no unique weight)."""
     omega = np.asarray(omega, dtype=float)
-    keep = None if mask is None else np.asarray(mask, dtype=bool)
-    seg = None if segment is None or np.asarray(segment).size != omega.size else np.asarray(segment)
-    out = []
-    for k in range(omega.size - 1):
-        w0, w1 = omega[k], omega[k + 1]
-        if w0 == w1 or k in skip or not min(w0, w1) <= at <= max(w0, w1):
-            continue
-        if seg is not None and seg[k] != seg[k + 1]:
-            continue
-        if keep is not None and not ((keep[k] and keep[k + 1]) if require_both else (keep[k] or keep[k + 1])):
-            continue
-        out.append(Crossing(k, float((at - w0) / (w1 - w0))))
-    return out
+    w0, w1 = omega[:-1], omega[1:]
+    ok = (w0 != w1) & (np.minimum(w0, w1) <= at) & (at <= np.maximum(w0, w1))
+    if segment is not None and np.asarray(segment).size == omega.size:
+        seg = np.asarray(segment)
+        ok &= seg[:-1] == seg[1:]
+    if mask is not None:
+        keep = np.asarray(mask, dtype=bool)
+        ok &= (keep[:-1] & keep[1:]) if require_both else (keep[:-1] | keep[1:])
+    for k in skip:
+        if 0 <= k < ok.size:
+            ok[k] = False
+    return [Crossing(int(k), float((at - w0[k]) / (w1[k] - w0[k]))) for k in np.flatnonzero(ok)]
 
 
 def interpolate(values: np.ndarray, crossing: Crossing) -> float:

@@ -111,6 +111,22 @@ def test_baseline_gear_pair_has_all_six_folds():
     assert all(f.certified for f in b.folds) and b.diagnostics["certified"] == 1
 
 
+def test_newton_first_corrector_gives_the_ceres_branch_with_fewer_jacobians():
+    """The corrector's plain Newton (newton_first, the default; Ceres where
+    Newton's steps stop contracting) and Ceres alone follow the same baseline
+    branch: the same points, fold kinds and stability, the folds within 1e-9
+    in Omega (measured: 9e-12; the corrector's tolerance is 1e-9), with at
+    most 0.8x the Jacobian evaluations (measured: 1602 vs 2224, 0.72)."""
+    m = pg.GearPairModel(zeta=0.05, Fm=0.1, Fa=0.08)
+    newton, ceres = (pg.hbm.continuation(m, (0.3, 2.0), harmonics=7,
+                                         corrector=pg.hbm.CorrectorSettings(newton_first=first))
+                     for first in (True, False))
+    assert len(newton) == len(ceres) and np.array_equal(newton.stable, ceres.stable)
+    assert [f.kind for f in newton.folds] == [f.kind for f in ceres.folds]
+    assert np.max(np.abs([a.omega - b.omega for a, b in zip(newton.folds, ceres.folds)])) <= 1e-9
+    assert newton.counters["jacobian_evaluations"] <= 0.8 * ceres.counters["jacobian_evaluations"]
+
+
 def test_printed_module_planetary_case_reaches_the_range_end_without_creeping():
     """module 0.25 mm, e = 0.2 b_c, H = 7 over 0.1..2.0: the old follower
     crept at ~2e-6 in Omega per step near Omega 0.135 and stopped at max

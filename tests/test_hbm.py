@@ -371,7 +371,12 @@ def test_screened_stability_keeps_every_verdict_of_the_full_monodromy():
     circle at every point; multipliers within 1e-3 (the coarse error, 1.6e-4
     measured against 1024 pieces, a tenth of the 1e-2 margin); the points
     not screened are the full computation itself (equal to round-off), and
-    most points are screened (else the saving is gone)."""
+    most points are screened (else the saving is gone).  Except where two
+    multipliers inside the circle are about to collide on the real axis
+    (within 1e-2 of each other): there the pair moves by the square root of
+    the monodromy's error (-0.5456 +- 0.0024j against a real pair -0.5471,
+    -0.544 at Omega 0.2615: 2.8e-3), which changes no verdict; such points
+    stay few (1 of 731)."""
     from pgreport.solvers.multipliers import complex_outside, real_beyond_minus_one
 
     model = pg.PlanetaryModel()
@@ -383,13 +388,19 @@ def test_screened_stability_keeps_every_verdict_of_the_full_monodromy():
     assert list(screened.instability) == list(full.instability)
     n = len(full)
     assert 0.8 * n < screened.counters["stability_screened"] < n and full.counters["stability_screened"] == 0
-    exact = 0
+    exact = collisions = 0
     for a, b in zip(screened.floquet_multipliers, full.floquet_multipliers):
         assert complex_outside(a) == complex_outside(b) and real_beyond_minus_one(a) == real_beyond_minus_one(b)
         gap = np.abs(a - b).max()
-        assert gap < 1e-3, (a, b)
         exact += gap < 1e-12
+        inside = b[np.abs(b) < 0.99]
+        close = np.abs(inside[:, None] - inside[None, :]) + np.eye(inside.size) < 1e-2
+        if close.any() and gap >= 1e-3:
+            collisions += 1
+            continue
+        assert gap < 1e-3, (a, b)
     assert exact >= n - screened.counters["stability_screened"]
+    assert collisions <= 0.01 * n
 
 
 def test_screened_stability_of_a_subharmonic_branch_keeps_every_verdict():

@@ -20,6 +20,45 @@ std::vector<std::string> regime_names(const std::vector<ImpactRegime>& r) {
   return out;
 }
 
+// A branch's numbers stacked, one row per point (what
+// pgreport/solvers/hbm.py's _columns reads): one array per field instead of
+// a Python object per point and field (~3 ms of a 250-point branch).
+py::dict branch_columns(const HbmBranch& b) {
+  const auto P = static_cast<Eigen::Index>(b.points.size());
+  const HbmPointOutputs* first = P > 0 ? &b.points[0].outputs : nullptr;
+  const Eigen::Index outputs = first ? first->amplitude.size() : 0;
+  const Eigen::Index nc = first ? first->output_coefficients.cols() : 0;
+  const Eigen::Index nz = P > 0 ? b.points[0].z.size() : 0;
+  RowMatrix amplitude(P, outputs), peak_to_peak(P, outputs), mean(P, outputs);
+  RowMatrix coefficients(P, outputs * nc), z(P, nz);
+  Eigen::VectorXd omega(P), scale(P), residual_norm(P);
+  Eigen::VectorXi iterations(P), known(P), stable(P), samples(P);
+  for (Eigen::Index i = 0; i < P; ++i) {
+    const HbmSolution& s = b.points[static_cast<size_t>(i)];
+    omega[i] = s.outputs.omega;
+    scale[i] = s.outputs.excitation_scale;
+    amplitude.row(i) = s.outputs.amplitude.transpose();
+    peak_to_peak.row(i) = s.outputs.peak_to_peak.transpose();
+    mean.row(i) = s.outputs.mean.transpose();
+    for (Eigen::Index o = 0; o < outputs; ++o) {
+      coefficients.row(i).segment(o * nc, nc) = s.outputs.output_coefficients.row(o);
+    }
+    z.row(i) = s.z.transpose();
+    residual_norm[i] = s.residual_norm;
+    iterations[i] = s.iterations;
+    known[i] = s.stability_computed;
+    stable[i] = s.stability.stable;
+    samples[i] = s.stability_samples;
+  }
+  py::dict d;
+  d["omega"] = omega, d["excitation_scale"] = scale;
+  d["amplitude"] = amplitude, d["peak_to_peak"] = peak_to_peak, d["mean"] = mean;
+  d["coefficients"] = coefficients, d["z"] = z;
+  d["residual_norm"] = residual_norm, d["iterations"] = iterations;
+  d["stability_computed"] = known, d["stable"] = stable, d["stability_samples"] = samples;
+  return d;
+}
+
 }  // namespace
 
 void register_hbm(py::module_& m) {
@@ -66,7 +105,8 @@ void register_hbm(py::module_& m) {
       .def(py::init<>())
       .def_readwrite("max_iterations", &CorrectorOptions::max_iterations)
       .def_readwrite("residual_tolerance", &CorrectorOptions::residual_tolerance)
-      .def_readwrite("dense_solver", &CorrectorOptions::dense_solver);
+      .def_readwrite("dense_solver", &CorrectorOptions::dense_solver)
+      .def_readwrite("newton_first", &CorrectorOptions::newton_first);
 
   py::class_<ContinuationOptions>(m, "ContinuationOptions")
       .def(py::init<>())
@@ -133,6 +173,7 @@ void register_hbm(py::module_& m) {
 
   py::class_<HbmBranch>(m, "HbmBranch")
       .def_readonly("points", &HbmBranch::points)
+      .def_property_readonly("columns", &branch_columns)
       .def_readonly("folds", &HbmBranch::folds)
       .def_readonly("fold_after", &HbmBranch::fold_after)
       .def_readonly("fold_sign", &HbmBranch::fold_sign)

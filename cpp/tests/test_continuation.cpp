@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "pg/continuation/continuation.hpp"
+#include "pg/continuation/corrector.hpp"
 
 namespace pg {
 namespace {
@@ -152,6 +153,60 @@ TEST(Continuation, InvalidStepsAreRefusedNamingTheSetting) {
   PolynomialCurve curve({0.0, 1.0});
   Eigen::VectorXd z = Eigen::VectorXd::Zero(2);
   EXPECT_THROW(continue_branch(curve, z, o), std::invalid_argument);
+}
+
+// R(x, lambda) = atan(x) - lambda: Newton for atan(x) = 0 from |x| > 1.39
+// overshoots further at every step (the classic divergent case).
+class AtanCurve final : public ParametricResidual {
+ public:
+  int num_unknowns() const override { return 1; }
+  bool Evaluate(const double* z, double* r, double* jac) override {
+    r[0] = std::atan(z[0]) - z[1];
+    if (jac) {
+      jac[0] = 1.0 / (1.0 + z[0] * z[0]);
+      jac[1] = -1.0;
+    }
+    return true;
+  }
+};
+
+CorrectorResult fixed_solve(ParametricResidual& r, bool newton_first, Eigen::VectorXd& z) {
+  CorrectorOptions o;
+  o.newton_first = newton_first;
+  Corrector corrector(r, o);
+  corrector.set_weights(Eigen::VectorXd::Ones(2));
+  return corrector.solve_at_fixed_parameter(z);
+}
+
+// The corrector's Newton fast path and its hand-over to Ceres
+// (newton_first).  lambda = 1 on lambda = 3 x - x^3 from x = 0.3: Newton
+// converges to the root 2 cos(4 pi / 9) = 0.3473 as Ceres does, with the
+// same contraction rate theta_0 (what the step control reads).  atan(x) = 0 from x = 2: Newton's steps grow, Ceres' trust region
+// takes over from the same start and converges to x = 0.
+TEST(Corrector, NewtonFirstMatchesCeresAndHandsOverWhereNewtonDiverges) {
+  const double root = 2.0 * std::cos(4.0 * M_PI / 9.0);
+  std::vector<CorrectorResult> cubic;
+  for (const bool newton_first : {true, false}) {
+    PolynomialCurve curve({0.0, 3.0, 0.0, -1.0});
+    Eigen::VectorXd z(2);
+    z << 0.3, 1.0;
+    cubic.push_back(fixed_solve(curve, newton_first, z));
+    ASSERT_TRUE(cubic.back().converged) << cubic.back().message;
+    EXPECT_NEAR(z[0], root, 1e-9);
+    EXPECT_NEAR(z[1], 1.0, 1e-12);
+  }
+  EXPECT_EQ(cubic[0].message.rfind("Newton", 0), 0u) << cubic[0].message;  // the fast path
+  EXPECT_NE(cubic[1].message.rfind("Newton", 0), 0u) << cubic[1].message;  // Ceres
+  ASSERT_GT(cubic[1].contraction, 0.0);
+  EXPECT_NEAR(cubic[0].contraction, cubic[1].contraction, 0.2 * cubic[1].contraction);
+
+  AtanCurve atan_curve;
+  Eigen::VectorXd z(2);
+  z << 2.0, 0.0;
+  const CorrectorResult r = fixed_solve(atan_curve, true, z);
+  ASSERT_TRUE(r.converged) << r.message;
+  EXPECT_NE(r.message.rfind("Newton", 0), 0u) << r.message;  // handed over to Ceres
+  EXPECT_NEAR(z[0], 0.0, 1e-9);
 }
 
 }  // namespace

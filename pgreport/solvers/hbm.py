@@ -64,11 +64,13 @@ _CORRECTOR_DEFAULTS = _core.CorrectorOptions()
 
 @dataclass(frozen=True)
 class CorrectorSettings:
-    """Ceres corrector (mirrors pg::CorrectorOptions)."""
+    """The corrector: plain Newton first, Ceres' trust region where Newton
+    does not converge (mirrors pg::CorrectorOptions)."""
 
     max_iterations: int = _CORRECTOR_DEFAULTS.max_iterations
     residual_tolerance: float = _CORRECTOR_DEFAULTS.residual_tolerance
     dense_solver: str = _CORRECTOR_DEFAULTS.dense_solver.name  # "normal_cholesky" or "qr"
+    newton_first: bool = _CORRECTOR_DEFAULTS.newton_first  # plain Newton, Ceres where it fails
 
     def __post_init__(self) -> None:
         _check(self.max_iterations >= 1, "max_iterations", "must be >= 1")
@@ -82,6 +84,7 @@ class CorrectorSettings:
         c.max_iterations = self.max_iterations
         c.residual_tolerance = self.residual_tolerance
         c.dense_solver = getattr(_core.DenseSolver, self.dense_solver)
+        c.newton_first = bool(self.newton_first)
         return c
 
 
@@ -392,34 +395,35 @@ def _replace(settings: ContinuationSettings, **changes) -> ContinuationSettings:
     return ContinuationSettings(**values)
 
 
-def _columns(sols: list, outputs: int, harmonics: int, dofs: int) -> dict[str, Any]:
-    """The branch's per-point arrays straight from the core's solutions
-    (as _point reads them; a Point per point cost a gear-pair branch ~4 ms,
-    a tenth of its time)."""
-    n = len(sols)
-    known = np.array([s.stability_computed for s in sols], dtype=bool)
-    stability = [_stability(s) for s in sols]
+def _columns(runs: list, sols: list, outputs: int, harmonics: int, dofs: int) -> dict[str, Any]:
+    """The branch's per-point arrays: the numbers as the core stacks them
+    (``HbmBranch.columns``; a Python object per point and field cost a
+    gear-pair branch ~3 ms, a tenth of its time), the per-point objects
+    (regimes, multipliers, instability kinds) from its solutions."""
     coefficients = 2 * harmonics + 1  # [y0, a1, b1, ..., aH, bH]
     unknowns = dofs * coefficients + 1  # [coefficients; lambda]
+    stacks = [r.columns for r in runs]
 
-    def stack(values: list, shape: tuple[int, ...]) -> np.ndarray:
-        return np.array(values, dtype=float).reshape(n, *shape)
+    def stack(key: str, shape: tuple[int, ...], dtype: type = float) -> np.ndarray:
+        return np.concatenate([np.asarray(c[key], dtype=dtype).reshape(-1, *shape) for c in stacks])
 
+    stability = [_stability(s) for s in sols]
     return {
-        "omega": np.array([s.omega for s in sols], dtype=float),
-        "excitation_scale": np.array([s.excitation_scale for s in sols], dtype=float),
-        "amplitude": stack([s.amplitude for s in sols], (outputs,)),
-        "peak_to_peak": stack([s.peak_to_peak for s in sols], (outputs,)),
-        "mean": stack([s.mean for s in sols], (outputs,)),
-        "coefficients": stack([s.output_coefficients for s in sols], (outputs, coefficients)),
+        "omega": stack("omega", ()),
+        "excitation_scale": stack("excitation_scale", ()),
+        "amplitude": stack("amplitude", (outputs,)),
+        "peak_to_peak": stack("peak_to_peak", (outputs,)),
+        "mean": stack("mean", (outputs,)),
+        "coefficients": stack("coefficients", (outputs, coefficients)),
         "regime": [s.regime for s in sols],
         "stable": np.array([stable for stable, _ in stability], dtype=bool),
-        "stability_known": known,
+        "stability_known": stack("stability_computed", (), bool),
+        "stability_samples": stack("stability_samples", (), int),
         "instability": np.array([kind for _, kind in stability], dtype=object),
         "floquet_multipliers": [np.asarray(s.floquet_multipliers) for s in sols],
-        "iterations": np.array([s.iterations for s in sols], dtype=int),
-        "residual_norm": np.array([s.residual_norm for s in sols], dtype=float),
-        "z": stack([s.z for s in sols], (unknowns,)),
+        "iterations": stack("iterations", (), int),
+        "residual_norm": stack("residual_norm", ()),
+        "z": stack("z", (unknowns,)),
     }
 
 
@@ -432,33 +436,38 @@ def _run(model, o, copt, stability, output: str | None, progress, cover_range: b
             return progress(points, lam, step) is not False
     t0 = time.perf_counter()
     runs = [_core.hbm_continuation(model.system, o, copt, stability, cb)]
-    if cover_range and _needs_second_run(runs[0], copt):
+    # Each read of a core branch's `points` builds a new list: read once.
+    points = [runs[0].points]
+    if cover_range and _needs_second_run(runs[0], points[0], copt):
         # The branch came back through its start (or stalled): follow the
         # branch through the other end of the range too, as a second segment.
         back = _swap(copt)
         runs.append(_core.hbm_continuation(model.system, o, back, stability, cb))
+        points.append(runs[1].points)
     wall = time.perf_counter() - t0
-    sols = [s for r in runs for s in r.points]
-    segment = np.concatenate([np.full(len(r.points), k, dtype=int) for k, r in enumerate(runs)])
+    sols = [s for pts in points for s in pts]
+    sizes = [len(pts) for pts in points]
+    segment = np.concatenate([np.full(size, k, dtype=int) for k, size in enumerate(sizes)])
     names, meshes = model.output_names, model.mesh_names
     is_freq = o.parameter == _core.HbmParameter.frequency
-    cols = _columns(sols, len(names), o.harmonics, model.system.dofs)
+    cols = _columns(runs, sols, len(names), o.harmonics, model.system.dofs)
     omega, scale = cols["omega"], cols["excitation_scale"]
     branch_amp = {n: cols["amplitude"][:, k].copy() for k, n in enumerate(names)}
     stable = cols["stable"]
     param = omega if is_freq else scale
     raw_folds, offset = [], 0
-    for r in runs:
+    for r, size in zip(runs, sizes):
         raw_folds += [(f, a + offset, sg, c) for f, a, sg, c
                       in zip(r.folds, r.fold_after, r.fold_sign, r.fold_certified)]
-        offset += len(r.points)
+        offset += size
     folds = _folds(model, raw_folds, param, branch_amp[output], stable, segment, output, is_freq)
     counters: dict[str, int] = {}
     for r in runs:
         for key, value in dict(r.counters).items():
             counters[key] = counters.get(key, 0) + int(value)
     # Points whose stability the coarse (screening) monodromy settled.
-    counters["stability_screened"] = sum(0 < s.stability_samples < stability.monodromy_samples for s in sols)
+    samples = cols["stability_samples"]
+    counters["stability_screened"] = int(((samples > 0) & (samples < stability.monodromy_samples)).sum())
     reasons = [r.stop_reason for r in runs]
     return Branch(
         parameter=param, omega=omega, excitation_scale=scale, amplitude=branch_amp,
@@ -481,7 +490,7 @@ def _run(model, o, copt, stability, output: str | None, progress, cover_range: b
                  "outputs": sum(r.output_seconds for r in runs)},
         harmonics=o.harmonics, samples=runs[0].samples, output=output,
         z=cols["z"], segment=segment,
-        stop_reasons=reasons, diagnostics=_diagnostics(runs, folds, copt.certify))
+        stop_reasons=reasons, diagnostics=_diagnostics(runs, len(sols), folds, copt.certify))
 
 
 def state_amplitude(branch: Branch, row: np.ndarray) -> np.ndarray:
@@ -500,7 +509,7 @@ def state_amplitude(branch: Branch, row: np.ndarray) -> np.ndarray:
     return np.hypot(coeffs[:, 1], coeffs[:, 2])
 
 
-def _diagnostics(runs, folds: list[Fold], certify: bool) -> dict[str, float]:
+def _diagnostics(runs, points: int, folds: list[Fold], certify: bool) -> dict[str, float]:
     """The data contract of ``hbm/diagnostics`` (issue 9): numbers only."""
     d = [dict(r.diagnostics) for r in runs]
     steps = [x["min_step"] for x in d if x["min_step"] > 0]
@@ -513,17 +522,17 @@ def _diagnostics(runs, folds: list[Fold], certify: bool) -> dict[str, float]:
         "uncertified_intervals": int(sum(x["uncertified_intervals"] for x in d)),
         "min_step": float(min(steps)) if steps else 0.0,
         "rejected_steps": int(sum(int(dict(r.counters)["rejected_steps"]) for r in runs)),
-        "points": int(sum(len(r.points) for r in runs)),
+        "points": int(points),
         "certified": int(bool(certify) and all(bool(x["certified"]) for x in d) and all(f.certified for f in folds)),
     }
 
 
-def _needs_second_run(raw, copt) -> bool:
+def _needs_second_run(raw, points: list, copt) -> bool:
     if raw.stop_reason in ("stopped by callback", "max points"):
         return False
-    if raw.stop_reason != "range end" or not raw.points:
+    if raw.stop_reason != "range end" or not points:
         return True
-    last = raw.points[-1].z[-1]
+    last = points[-1].z[-1]
     return abs(last - copt.lambda_start) < 1e-9 * abs(copt.lambda_end - copt.lambda_start)
 
 

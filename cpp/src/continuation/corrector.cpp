@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <Eigen/LU>
 #include <ceres/ceres.h>
 
 namespace pg {
@@ -156,7 +157,10 @@ struct Corrector::Impl {
         cost(std::make_unique<AugmentedCost>(r)),
         buffer(Eigen::VectorXd::Zero(n + 1)),
         weights(Eigen::VectorXd::Ones(n + 1)),
-        callback(o.residual_tolerance, buffer, weights) {
+        callback(o.residual_tolerance, buffer, weights),
+        jacobian(n + 1, n + 1),
+        value(n + 1),
+        step(n + 1) {
     ceres::Problem::Options po;
     po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     problem = std::make_unique<ceres::Problem>(po);
@@ -198,6 +202,12 @@ struct Corrector::Impl {
   ceres::Solver::Options solver;
 
   CorrectorResult run(Eigen::Ref<Eigen::VectorXd> z);
+  bool newton(CorrectorResult& res);
+
+  // Scratch of the Newton fast path.
+  RowMatrix jacobian;
+  Eigen::VectorXd value, step, start;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
 };
 
 Corrector::Corrector(ParametricResidual& residual, const CorrectorOptions& options) {
@@ -244,9 +254,73 @@ CorrectorResult Corrector::solve_on_sphere(Eigen::Ref<Eigen::VectorXd> z,
   return impl_->run(z);
 }
 
+// The fast path: Newton on the square augmented system, its Jacobian kept
+// while the steps contract by kChordRatio or better (a kept Jacobian costs a
+// residual evaluation and a back-substitution per step).  Ceres' trust
+// region does the same job with a residual and a Jacobian evaluation, a
+// normal-equation factorisation and its bookkeeping per iteration: on the
+// gear-pair branch that was most of the corrector's time, and nearly every
+// solve of a continuation converges from its predictor in 2-4 Newton steps.
+// Newton gives up as soon as a step fails to shrink both the residual and
+// the step (a hard step, a corner, a start outside Newton's basin, a
+// singular Jacobian); Ceres then solves from the same start.
+// theta_0 = |dz_2| / |dz_1| is measured as the callback measures it for
+// Ceres: the second step uses the first step's Jacobian, and that chord step
+// equals Newton's to first order, so the step control sees the same rate.
+constexpr double kChordRatio = 0.25;  // slower: a fresh Jacobian
+constexpr int kFastIterations = 12;   // more: Ceres takes over
+
+bool Corrector::Impl::newton(CorrectorResult& res) {
+  const double* params[] = {buffer.data()};
+  double* jac_rows[] = {jacobian.data()};
+  const auto evaluate = [&](bool with_jacobian) {
+    const bool ok = cost->Evaluate(params, value.data(), with_jacobian ? jac_rows : nullptr);
+    ++(with_jacobian ? res.jacobian_evaluations : res.residual_evaluations);
+    return ok && value.allFinite();
+  };
+  const auto weighted = [&](const Eigen::VectorXd& d) { return std::sqrt(d.dot(weights.cwiseProduct(d))); };
+  if (!evaluate(true)) return false;
+  lu.compute(jacobian);
+  res.residual_norm = value.norm();
+  double previous_step = 0.0;
+  for (int k = 0;; ++k) {
+    if (res.residual_norm <= options.residual_tolerance) {
+      res.converged = true;
+      res.message = "Newton converged in " + std::to_string(res.iterations) + " steps";
+      return true;
+    }
+    if (k == kFastIterations) return false;
+    step = -lu.solve(value);
+    const double size = weighted(step);
+    if (!std::isfinite(size) || (k > 0 && size > previous_step)) return false;
+    if (k == 0) res.first_step = size;
+    if (k == 1) res.contraction = size / previous_step;
+    const bool refresh = k > 0 && size > kChordRatio * previous_step;
+    // The tangent at the solution needs the Jacobian there (last_jacobian):
+    // where this step is expected to converge (the residual falls as the
+    // steps do), it is evaluated with the residual.
+    const bool last_expected =
+        k > 0 && res.residual_norm * (size / previous_step) <= options.residual_tolerance;
+    buffer += step;
+    res.iterations += 1;
+    previous_step = size;
+    const double before = res.residual_norm;
+    if (!evaluate(refresh || last_expected)) return false;
+    res.residual_norm = value.norm();
+    if (res.residual_norm > before) return false;
+    if (refresh) lu.compute(jacobian);
+  }
+}
+
 CorrectorResult Corrector::Impl::run(Eigen::Ref<Eigen::VectorXd> z) {
   Impl& s = *this;
   s.buffer = z;
+  CorrectorResult fast;
+  if (s.options.newton_first && s.newton(fast)) {
+    z = s.buffer;
+    return fast;
+  }
+  s.buffer = z;  // Ceres from the same start
   s.callback.reset();
   ceres::Solver::Summary summary;
   ceres::Solve(s.solver, s.problem.get(), &summary);
@@ -254,8 +328,8 @@ CorrectorResult Corrector::Impl::run(Eigen::Ref<Eigen::VectorXd> z) {
   res.contraction = s.callback.contraction();
   res.first_step = s.callback.first_step();
   res.iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
-  res.residual_evaluations = summary.num_residual_evaluations;
-  res.jacobian_evaluations = summary.num_jacobian_evaluations;
+  res.residual_evaluations = summary.num_residual_evaluations + fast.residual_evaluations;
+  res.jacobian_evaluations = summary.num_jacobian_evaluations + fast.jacobian_evaluations;
   const double final_cost = summary.final_cost;
   res.residual_norm = std::sqrt(2.0 * std::max(0.0, final_cost));
   const bool usable = summary.termination_type == ceres::USER_SUCCESS ||

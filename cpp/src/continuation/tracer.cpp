@@ -16,7 +16,8 @@ double seconds_since(Clock::time_point t0) {
 
 Tracer::Tracer(ParametricResidual& r, const ContinuationOptions& o, ContinuationResult& out)
     : residual_(r), options_(o), out_(out), n_(r.num_unknowns()), corrector_(r, o.corrector),
-      jac_(n_, n_ + 1), res_(n_), bordered_(n_ + 1, n_ + 1), weights_(Eigen::VectorXd::Ones(n_ + 1)) {}
+      jac_(n_, n_ + 1), res_(n_), bordered_(n_ + 1, n_ + 1), bordered_lu_(n_ + 1),
+      unit_lambda_(Eigen::VectorXd::Unit(n_ + 1, n_)), weights_(Eigen::VectorXd::Ones(n_ + 1)) {}
 
 void Tracer::set_scaling(const Eigen::VectorXd& z) {
   double sx = options_.unknown_scale;
@@ -67,9 +68,8 @@ bool Tracer::tangent(const Eigen::VectorXd& z, const Eigen::VectorXd& t_prev, Ei
   }
   bordered_.topRows(n_) = jac_;
   bordered_.row(n_) = weights_.cwiseProduct(t_prev).transpose();
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n_ + 1);
-  rhs[n_] = 1.0;
-  *t = bordered_.partialPivLu().solve(rhs);
+  bordered_lu_.compute(bordered_);
+  *t = bordered_lu_.solve(unit_lambda_);
   const double norm = std::sqrt(t->dot(weights_.cwiseProduct(*t)));
   if (!std::isfinite(norm) || norm == 0.0) return false;
   *t /= norm;

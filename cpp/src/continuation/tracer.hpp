@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/LU>
 
 #include "pg/continuation/continuation.hpp"
 
@@ -56,6 +57,8 @@ class Tracer {
   RowMatrix jac_;
   Eigen::VectorXd res_;
   Eigen::MatrixXd bordered_;
+  Eigen::PartialPivLU<Eigen::MatrixXd> bordered_lu_;  // kept: no allocation per tangent
+  Eigen::VectorXd unit_lambda_;                      // e_{n+1}
   Eigen::VectorXd weights_;
   bool has_signature_ = true;
 };

@@ -9,6 +9,9 @@
 // cost function are built once; each solve only updates d, z_ref and the
 // starting point.  Ceres minimises 0.5 |[R; c]|^2 with a trust region
 // (Levenberg-Marquardt), a dense linear solver and the analytic Jacobian.
+// A plain Newton iteration on the same square system goes first
+// (CorrectorOptions::newton_first); Ceres takes over from the same start
+// wherever Newton's steps stop contracting.
 #pragma once
 
 #include <memory>
@@ -29,6 +32,12 @@ struct CorrectorOptions {
   // iteration counts (benchmarks/bench_hbm.py); the final residual is
   // checked against residual_tolerance either way.
   DenseSolver dense_solver = DenseSolver::kNormalCholesky;
+  // Plain Newton first (a kept Jacobian while it contracts), Ceres' trust
+  // region only where Newton does not converge: the same solutions at the
+  // same tolerance, at half the corrector's cost on a continuation (whose
+  // predictors are nearly always inside Newton's basin).  false: Ceres
+  // always (kept to compare the two in the tests).
+  bool newton_first = true;
 
   bool IsValid(std::string* error) const;
 };
