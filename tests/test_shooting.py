@@ -372,26 +372,28 @@ def test_brief_separations_between_steps_are_found() -> None:
     rate falls, then rises), a sweep's tolerances (rtol 1e-8, atol 1e-10)
     missed it for some starting states and not others, and shooting stalled
     at a residual of 2e-5.  Now it converges, with the same events per period
-    and the same amplitude as at rtol 1e-11 (within 1e-7: the looser rtol).
-
-    Not yet from every start: from 3 of 12 guesses perturbed by 1e-9 (relative)
-    the rtol 1e-8 run still converges to an orbit that misses one mesh's
-    contact loss (amplitude 1.5e-5 off; found in stop 23, open).  The guess
-    here is the one this test was written with, the HBM point from Ceres'
-    corrector (newton_first=False: Newton's point differs by 6e-11 and is one
-    of those starts)."""
+    and the same amplitude as at rtol 1e-11 (within 1e-7: the looser rtol),
+    from the HBM point and from 8 guesses perturbed by 1e-9 (relative).
+    Before stop 23, 3 of 12 such starts converged to an orbit without one
+    mesh's contact loss (amplitude 1.5e-5 off): the three planets move in
+    phase, and a planet whose own root came out a few ulps after another's
+    was left at g = -9e-16 after that switch, outside the step's checks."""
     from pgreport.study.paths import apply
 
     model = pg.PlanetaryModel(apply(pg.parameters.sun_hu_2003(), "e", 2.0))
     omega = 1.7053
-    ceres = pg.hbm.CorrectorSettings(newton_first=False)
-    guess = np.asarray(pg.hbm.solve(model, omega, harmonics=7, corrector=ceres).z)
-    loose = pg.shooting.solve(model, omega, guess=guess, rtol=1e-8, atol=1e-10)
+    guess = np.asarray(pg.hbm.solve(model, omega, harmonics=7).z)
     tight = pg.shooting.solve(model, omega, guess=guess, rtol=1e-11, atol=1e-13)
-    assert loose.status == tight.status == "periodic", loose.message
-    assert loose.events == tight.events
+    assert tight.status == "periodic", tight.message
     assert all(e["contact_loss"] == 1 for e in tight.events.values())
-    assert loose.amplitude["X_sd1"] == pytest.approx(tight.amplitude["X_sd1"], rel=1e-7)
+    rng = np.random.default_rng(0)
+    for k in range(9):
+        start = guess * (1.0 + (1e-9 if k else 0.0) * rng.standard_normal(guess.size))
+        start[-1] = guess[-1]
+        loose = pg.shooting.solve(model, omega, guess=start, rtol=1e-8, atol=1e-10)
+        assert loose.status == "periodic", (k, loose.message)
+        assert loose.events == tight.events, k
+        assert loose.amplitude["X_sd1"] == pytest.approx(tight.amplitude["X_sd1"], rel=1e-7), k
 
 
 def test_newton_at_the_noise_floor_stops_without_a_line_search() -> None:

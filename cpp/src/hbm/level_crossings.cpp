@@ -12,11 +12,48 @@ namespace {
 
 using cd = std::complex<double>;
 
-// Root of delta - level in (a, b) (sign change given).
+// delta and d delta / d phi at phi from one sincos.
+void value_and_slope(const Eigen::Ref<const Eigen::VectorXcd>& c, int degree, double phi, double* value,
+                     double* rate) {
+  double v = c[degree].real(), s = 0.0;
+  const cd step = std::polar(1.0, phi);
+  cd w = step;
+  for (int p = 1; p <= degree; ++p, w *= step) {
+    const cd term = c[degree + p] * w;
+    v += 2.0 * term.real();
+    s -= 2.0 * p * term.imag();
+  }
+  *value = v;
+  *rate = s;
+}
+
+// Root of delta - level in (a, b) (sign change given), to round-off:
+// Newton from the secant point, kept inside the shrinking bracket (bisection
+// where a Newton step would leave it).  From a bracket of one sample
+// interval it converges in 3-4 evaluations, Illinois' regula falsi in ~10;
+// each is a sincos and the degree-D sum, and the crossings of every
+// residual evaluation were a fifth of a gear-pair branch's time.
 double crossing(const Eigen::Ref<const Eigen::VectorXcd>& c, int degree, double level, double a,
                 double fa, double b, double fb) {
-  const auto f = [&](double x) { return evaluate(c, degree, x) - level; };
-  return illinois_root(f, a, fa, b, fb, 1e-15, 60);
+  if (fb == 0.0) return b;
+  if (fa == 0.0) return a;
+  double x = (a * fb - b * fa) / (fb - fa);
+  for (int it = 0; it < 60; ++it) {
+    if (!(x > std::min(a, b) && x < std::max(a, b))) x = 0.5 * (a + b);
+    double v = 0.0, s = 0.0;
+    value_and_slope(c, degree, x, &v, &s);
+    v -= level;
+    if (v == 0.0) return x;
+    if ((v > 0.0) == (fa > 0.0)) {
+      a = x, fa = v;
+    } else {
+      b = x, fb = v;
+    }
+    const double next = x - v / s;
+    if (std::abs(next - x) <= 1e-15 || std::abs(b - a) <= 1e-15) return next > std::min(a, b) && next < std::max(a, b) ? next : x;
+    x = next;
+  }
+  return x;
 }
 
 // A dip of delta across `level` and back inside (a0, a1), where both

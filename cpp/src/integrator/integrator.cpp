@@ -74,6 +74,8 @@ RkIntegrator::RkIntegrator(OdeProblem& problem, const StepperOptions& options)
   g_old_.setZero(m);
   g_new_.setZero(m);
   g_tmp_.setZero(m);
+  g_switch_.setZero(m);
+  rate_switch_.setZero(m);
   rate_old_.setZero(m);
   rate_new_.setZero(m);
 }
@@ -308,10 +310,21 @@ void RkIntegrator::accept_with_switches(double t_new,
   std::vector<int>& crossed = crossed_;
   crossed.clear();
   const double tol = 8.0 * kEps * std::max(1.0, std::abs(t_new));
-  for (std::size_t i = 0; i < candidates.size(); ++i) {
-    if (roots[i] <= t_switch + tol) crossed.push_back(candidates[i]);
-  }
   interpolate(t_switch, y_switch_);
+  // A candidate already on or past its boundary at t_switch and heading out
+  // switches too, even if its own root came out a few ulps later: in-phase
+  // elements cross together, and one left behind at g <= 0 starts the next
+  // step outside its region, where neither check sees it (a step ending
+  // inside again hid a whole contact loss of one of three in-phase planets:
+  // e = 2, Omega 1.7053, rtol 1e-8, 3 of 12 shooting starts).  Heading in
+  // (g ~ 0 because it switched itself an instant ago) it stays.
+  problem_.switch_values(t_switch, y_switch_, g_switch_);
+  if (has_rates_) problem_.switch_rates(t_switch, y_switch_, rate_switch_);
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    const int k = candidates[i];
+    const bool leaving = g_switch_[k] <= 0.0 && has_rates_ && rate_switch_[k] < 0.0;
+    if (roots[i] <= t_switch + tol || leaving) crossed.push_back(k);
+  }
   if (observer) observer(*this, t_old_, t_switch);
   problem_.on_switch(t_switch, y_switch_, crossed);
   ++counters_.switches;

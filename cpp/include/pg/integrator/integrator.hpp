@@ -157,7 +157,7 @@ class RkIntegrator {
   // Scratch of accept_with_switches (kept to avoid allocations per step).
   std::vector<double> roots_;
   std::vector<int> candidates_, crossed_;
-  Eigen::VectorXd y_switch_;
+  Eigen::VectorXd y_switch_, g_switch_, rate_switch_;  // at the switch time
 };
 
 }  // namespace pg
