@@ -6,6 +6,9 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "pg/hbm/branch.hpp"
 #include "register.hpp"
 
@@ -32,7 +35,13 @@ py::dict branch_columns(const HbmBranch& b) {
   RowMatrix amplitude(P, outputs), peak_to_peak(P, outputs), mean(P, outputs);
   RowMatrix coefficients(P, outputs * nc), z(P, nz);
   Eigen::VectorXd omega(P), scale(P), residual_norm(P);
-  Eigen::VectorXi iterations(P), known(P), stable(P), samples(P);
+  Eigen::VectorXi iterations(P), known(P), stable(P), samples(P), counts(P);
+  Eigen::Index most = 0;  // multipliers per point (0 where stability is unknown)
+  for (const HbmSolution& s : b.points) most = std::max(most, s.stability.multipliers.size());
+  // Padded with NaN beyond each point's count.
+  Eigen::MatrixXcd multipliers =
+      Eigen::MatrixXcd::Constant(P, most, std::complex<double>(std::nan(""), std::nan("")));
+  py::list instability, regime;
   for (Eigen::Index i = 0; i < P; ++i) {
     const HbmSolution& s = b.points[static_cast<size_t>(i)];
     omega[i] = s.outputs.omega;
@@ -49,6 +58,11 @@ py::dict branch_columns(const HbmBranch& b) {
     known[i] = s.stability_computed;
     stable[i] = s.stability.stable;
     samples[i] = s.stability_samples;
+    const Eigen::VectorXcd& mu = s.stability.multipliers;
+    counts[i] = static_cast<int>(mu.size());
+    multipliers.row(i).head(mu.size()) = mu.transpose();
+    instability.append(instability_name(s.stability.kind));
+    regime.append(py::cast(regime_names(s.outputs.regime)));
   }
   py::dict d;
   d["omega"] = omega, d["excitation_scale"] = scale;
@@ -56,6 +70,8 @@ py::dict branch_columns(const HbmBranch& b) {
   d["coefficients"] = coefficients, d["z"] = z;
   d["residual_norm"] = residual_norm, d["iterations"] = iterations;
   d["stability_computed"] = known, d["stable"] = stable, d["stability_samples"] = samples;
+  d["floquet_multipliers"] = multipliers, d["multiplier_counts"] = counts;
+  d["instability"] = instability, d["regime"] = regime;
   return d;
 }
 

@@ -305,15 +305,15 @@ def _options(model, harmonics: int, samples: int, subharmonic: int, output_sampl
     return o
 
 
-def _stability(s) -> tuple[bool, str]:
+def _stability(computed: bool, stable: bool, kind: str) -> tuple[bool, str]:
     """(stable, instability kind) of a core solution; where its stability
     is unknown (not computed, or the eigensolver failed): (False, "")."""
-    return (bool(s.stable), s.instability) if s.stability_computed else (False, "")
+    return (bool(stable), kind) if computed else (False, "")
 
 
 def _point(model, s) -> Point:
     names, meshes = model.output_names, model.mesh_names
-    stable, instability = _stability(s)
+    stable, instability = _stability(s.stability_computed, s.stable, s.instability)
     coeffs = np.asarray(s.output_coefficients)
     return Point(
         omega=float(s.omega), excitation_scale=float(s.excitation_scale),
@@ -395,11 +395,11 @@ def _replace(settings: ContinuationSettings, **changes) -> ContinuationSettings:
     return ContinuationSettings(**values)
 
 
-def _columns(runs: list, sols: list, outputs: int, harmonics: int, dofs: int) -> dict[str, Any]:
-    """The branch's per-point arrays: the numbers as the core stacks them
-    (``HbmBranch.columns``; a Python object per point and field cost a
-    gear-pair branch ~3 ms, a tenth of its time), the per-point objects
-    (regimes, multipliers, instability kinds) from its solutions."""
+def _columns(runs: list, outputs: int, harmonics: int, dofs: int) -> dict[str, Any]:
+    """The branch's per-point arrays as the core stacks them
+    (``HbmBranch.columns``: a Python object per point and field cost a
+    gear-pair branch ~3 ms, a tenth of its time); the multipliers come
+    padded with NaN to the longest list and are cut to each point's count."""
     coefficients = 2 * harmonics + 1  # [y0, a1, b1, ..., aH, bH]
     unknowns = dofs * coefficients + 1  # [coefficients; lambda]
     stacks = [r.columns for r in runs]
@@ -407,7 +407,11 @@ def _columns(runs: list, sols: list, outputs: int, harmonics: int, dofs: int) ->
     def stack(key: str, shape: tuple[int, ...], dtype: type = float) -> np.ndarray:
         return np.concatenate([np.asarray(c[key], dtype=dtype).reshape(-1, *shape) for c in stacks])
 
-    stability = [_stability(s) for s in sols]
+    known = stack("stability_computed", (), bool)
+    kinds = [kind for c in stacks for kind in c["instability"]]
+    stability = [_stability(k, st, kind) for k, st, kind in zip(known, stack("stable", (), bool), kinds)]
+    counts = stack("multiplier_counts", (), int)
+    padded = [row for c in stacks for row in np.asarray(c["floquet_multipliers"], dtype=complex)]
     return {
         "omega": stack("omega", ()),
         "excitation_scale": stack("excitation_scale", ()),
@@ -415,12 +419,12 @@ def _columns(runs: list, sols: list, outputs: int, harmonics: int, dofs: int) ->
         "peak_to_peak": stack("peak_to_peak", (outputs,)),
         "mean": stack("mean", (outputs,)),
         "coefficients": stack("coefficients", (outputs, coefficients)),
-        "regime": [s.regime for s in sols],
+        "regime": [r for c in stacks for r in c["regime"]],
         "stable": np.array([stable for stable, _ in stability], dtype=bool),
-        "stability_known": stack("stability_computed", (), bool),
+        "stability_known": known,
         "stability_samples": stack("stability_samples", (), int),
         "instability": np.array([kind for _, kind in stability], dtype=object),
-        "floquet_multipliers": [np.asarray(s.floquet_multipliers) for s in sols],
+        "floquet_multipliers": [row[:k].copy() for row, k in zip(padded, counts)],
         "iterations": stack("iterations", (), int),
         "residual_norm": stack("residual_norm", ()),
         "z": stack("z", (unknowns,)),
@@ -450,7 +454,7 @@ def _run(model, o, copt, stability, output: str | None, progress, cover_range: b
     segment = np.concatenate([np.full(size, k, dtype=int) for k, size in enumerate(sizes)])
     names, meshes = model.output_names, model.mesh_names
     is_freq = o.parameter == _core.HbmParameter.frequency
-    cols = _columns(runs, sols, len(names), o.harmonics, model.system.dofs)
+    cols = _columns(runs, len(names), o.harmonics, model.system.dofs)
     omega, scale = cols["omega"], cols["excitation_scale"]
     branch_amp = {n: cols["amplitude"][:, k].copy() for k, n in enumerate(names)}
     stable = cols["stable"]
