@@ -69,8 +69,9 @@ void segment_integrals(double a, double e, int Qmax, Eigen::Ref<Eigen::VectorXcd
   const cd step_e = std::polar(1.0, e), step_a = std::polar(1.0, a);
   cd we = step_e, wa = step_a;
   out[Qmax] = cd(e - a);
-  for (int q = 1; q <= Qmax; ++q, we *= step_e, wa *= step_a) {
-    const cd v = (we - wa) * cd(0.0, -1.0 / q);
+  for (int q = 1; q <= Qmax; ++q, we = product(we, step_e), wa = product(wa, step_a)) {
+    const cd d = we - wa;
+    const cd v(d.imag() / q, -d.real() / q);  // (we - wa) / (i q)
     out[Qmax + q] = v;
     out[Qmax - q] = std::conj(v);
   }
@@ -165,10 +166,14 @@ void HarmonicBalance::exact_forces(double omega, double eps, bool jacobian, bool
         std::sort(cuts.begin(), cuts.end());
       }
     }
-    cd T[64];  // residual integrals, r = 0..H (H <= 63 checked in IsValid)
-    cd W[128];  // contact averages of k e^{-i p phi}, p = 0..2H
-    cd E[64];   // d/d eps: integrals of k e_j e^{-i r phi} over the contact, r = 0..H
-    cd Td[64], Wd[128], Ed[64];  // the same for a damper that acts only in contact
+    // Scratch kept in the object (a stack array of std::complex is zeroed
+    // whole at every call: 8 KB per element and evaluation).
+    cd* T = quadrature_sums_.data();  // residual integrals, r = 0..H (H <= 63 checked in IsValid)
+    cd* W = T + 64;   // contact averages of k e^{-i p phi}, p = 0..2H
+    cd* E = W + 128;  // d/d eps: integrals of k e_j e^{-i r phi} over the contact, r = 0..H
+    cd* Td = E + 64;  // the same three for a damper that acts only in contact
+    cd* Wd = Td + 64;
+    cd* Ed = Wd + 128;
     const bool deps = jacobian && options_.parameter == HbmParameter::kExcitationScale;
     const bool damper = system_.switched_damping()[j] != 0.0;
     std::fill(T, T + H + 1, cd(0.0));
@@ -205,11 +210,11 @@ void HarmonicBalance::exact_forces(double omega, double eps, bool jacobian, bool
         for (int p2 = -D; p2 <= D; ++p2) {
           cd dp = c[p2 + D];
           if (p2 == 0) dp -= sgn * b;
-          prod_[p1 + p2 + P] += kp * dp;
+          prod_[p1 + p2 + P] += product(kp, dp);
         }
       }
       for (int r = 0; r <= H; ++r) {
-        for (int p = -P; p <= P; ++p) T[r] += prod_[p + P] * integ_[p - r + Qmax];
+        for (int p = -P; p <= P; ++p) T[r] += product(prod_[p + P], integ_[p - r + Qmax]);
       }
       if (deps) {
         // prod_exc = kappa * e_j (every harmonic of e_j), then its Galerkin
@@ -218,15 +223,15 @@ void HarmonicBalance::exact_forces(double omega, double eps, bool jacobian, bool
         for (int p1 = -K; p1 <= K; ++p1) {
           const cd kp = kappa_poly_(p1 + K, j);
           if (kp == 0.0) continue;
-          for (int p2 = -D; p2 <= D; ++p2) prod_exc_[p1 + p2 + P] += kp * exc_poly_(p2 + D, j);
+          for (int p2 = -D; p2 <= D; ++p2) prod_exc_[p1 + p2 + P] += product(kp, exc_poly_(p2 + D, j));
         }
         for (int r = 0; r <= H; ++r) {
-          for (int p = -P; p <= P; ++p) E[r] += prod_exc_[p + P] * integ_[p - r + Qmax];
+          for (int p = -P; p <= P; ++p) E[r] += product(prod_exc_[p + P], integ_[p - r + Qmax]);
         }
       }
       if (jacobian) {
         for (int p = 0; p <= 2 * H; ++p) {
-          for (int p1 = -K; p1 <= K; ++p1) W[p] += kappa_poly_(p1 + K, j) * integ_[p1 - p + Qmax];
+          for (int p1 = -K; p1 <= K; ++p1) W[p] += product(kappa_poly_(p1 + K, j), integ_[p1 - p + Qmax]);
         }
       }
       if (damper) exact_damper_segment(j, c, a, e, !cuts.empty(), omega, jacobian, deps, Td, Wd, Ed);

@@ -192,6 +192,7 @@ HarmonicBalance::HarmonicBalance(const System& system, const HbmOptions& options
   prod_exc_.resize(2 * (D + Kd) + 1);
   exact_deps_ = Eigen::MatrixXd::Zero(nc_, m);
   integ_.resize(2 * (D + Kd + 2 * H) + 1);
+  quadrature_sums_.resize(512);
   cuts_.assign(static_cast<size_t>(m), {});
   for (std::vector<double>& c : cuts_) c.reserve(static_cast<size_t>(4 * basis_.samples()));
 }

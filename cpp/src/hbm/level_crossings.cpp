@@ -18,8 +18,8 @@ void value_and_slope(const Eigen::Ref<const Eigen::VectorXcd>& c, int degree, do
   double v = c[degree].real(), s = 0.0;
   const cd step = std::polar(1.0, phi);
   cd w = step;
-  for (int p = 1; p <= degree; ++p, w *= step) {
-    const cd term = c[degree + p] * w;
+  for (int p = 1; p <= degree; ++p, w = product(w, step)) {
+    const cd term = product(c[degree + p], w);
     v += 2.0 * term.real();
     s -= 2.0 * p * term.imag();
   }
@@ -85,7 +85,7 @@ double evaluate(const Eigen::Ref<const Eigen::VectorXcd>& c, int degree, double 
   double v = c[degree].real();
   const cd step = std::polar(1.0, phi);
   cd w = step;
-  for (int p = 1; p <= degree; ++p, w *= step) v += 2.0 * (c[degree + p] * w).real();
+  for (int p = 1; p <= degree; ++p, w = product(w, step)) v += 2.0 * product(c[degree + p], w).real();
   return v;
 }
 
@@ -93,7 +93,7 @@ double slope(const Eigen::Ref<const Eigen::VectorXcd>& c, int degree, double phi
   double v = 0.0;
   const cd step = std::polar(1.0, phi);
   cd w = step;
-  for (int p = 1; p <= degree; ++p, w *= step) v -= 2.0 * p * (c[degree + p] * w).imag();
+  for (int p = 1; p <= degree; ++p, w = product(w, step)) v -= 2.0 * p * product(c[degree + p], w).imag();
   return v;
 }
 

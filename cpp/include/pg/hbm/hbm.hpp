@@ -238,6 +238,7 @@ class HarmonicBalance final : public ParametricResidual {
   Eigen::VectorXcd prod_exc_;    // kappa * e_j, same degree (d/d eps, exact)
   Eigen::MatrixXd exact_deps_;   // nc x m: Galerkin coefficients of k_j chi_contact e_j
   Eigen::VectorXcd integ_;       // integrals of e^{i q phi} over a segment
+  Eigen::VectorXcd quadrature_sums_;  // 512: exact_forces' per-element sums (T, W, E and the damper's)
   // Crossing phases per element, sorted, and the z they were found at:
   // Ceres evaluates the Jacobian at the point whose residual it has just
   // accepted, and the crossings there are the same (the search is ~1/3 of

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cmath>
+#include <complex>
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -10,6 +11,14 @@
 #include <Eigen/Core>
 
 namespace pg {
+
+// a * b without C99 Annex G's inf/NaN recovery: operator* on
+// std::complex tests every product for NaN and calls __muldc3 where it
+// finds one, a branch per product in the exact quadrature's inner loops.
+// The operands there are finite (or the residual fails anyway).
+inline std::complex<double> product(std::complex<double> a, std::complex<double> b) {
+  return {a.real() * b.real() - a.imag() * b.imag(), a.real() * b.imag() + a.imag() * b.real()};
+}
 
 // Throws std::invalid_argument(message) unless ok: the one way the core
 // rejects bad input (pybind11 turns it into a Python ValueError).
