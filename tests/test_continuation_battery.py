@@ -114,14 +114,18 @@ def test_baseline_gear_pair_has_all_six_folds():
 def test_newton_first_corrector_gives_the_ceres_branch_with_fewer_jacobians():
     """The corrector's plain Newton (newton_first, the default; Ceres where
     Newton's steps stop contracting) and Ceres alone follow the same baseline
-    branch: the same points, fold kinds and stability, the folds within 1e-9
+    branch: as many points, within 1e-4 in Omega, the same fold kinds and
+    stability, the folds within 1e-9
     in Omega (measured: 9e-12; the corrector's tolerance is 1e-9), with at
-    most 0.8x the Jacobian evaluations (measured: 1602 vs 2224, 0.72)."""
+    most 0.8x the Jacobian evaluations (measured: 1609 vs 2224, 0.72)."""
     m = pg.GearPairModel(zeta=0.05, Fm=0.1, Fa=0.08)
     newton, ceres = (pg.hbm.continuation(m, (0.3, 2.0), harmonics=7,
                                          corrector=pg.hbm.CorrectorSettings(newton_first=first))
                      for first in (True, False))
     assert len(newton) == len(ceres) and np.array_equal(newton.stable, ceres.stable)
+    # The steps follow the measures, which differ at the corrector's
+    # tolerance: the points sit within 1e-4 in Omega (measured: 3.4e-5).
+    np.testing.assert_allclose(newton.omega, ceres.omega, rtol=0, atol=1e-4)
     assert [f.kind for f in newton.folds] == [f.kind for f in ceres.folds]
     assert np.max(np.abs([a.omega - b.omega for a, b in zip(newton.folds, ceres.folds)])) <= 1e-9
     assert newton.counters["jacobian_evaluations"] <= 0.8 * ceres.counters["jacobian_evaluations"]

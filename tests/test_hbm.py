@@ -393,12 +393,16 @@ def test_screened_stability_keeps_every_verdict_of_the_full_monodromy():
         assert complex_outside(a) == complex_outside(b) and real_beyond_minus_one(a) == real_beyond_minus_one(b)
         gap = np.abs(a - b).max()
         exact += gap < 1e-12
-        inside = b[np.abs(b) < 0.99]
-        close = np.abs(inside[:, None] - inside[None, :]) + np.eye(inside.size) < 1e-2
-        if close.any() and gap >= 1e-3:
+        if gap >= 1e-3:
+            # Only the collision itself may be off, and by less than the
+            # screening margin: the worst multiplier of the full set lies
+            # inside the circle, near the real axis, with a partner within
+            # 1e-2 (measured: 2.8e-3, one point).
+            worst = b[np.argmax(np.abs(a - b))]
+            partners = np.abs(b - worst) < 1e-2
+            assert gap < 1e-2 and abs(worst) < 0.99 and abs(worst.imag) < 1e-2 and partners.sum() >= 2, (a, b)
             collisions += 1
             continue
-        assert gap < 1e-3, (a, b)
     assert exact >= n - screened.counters["stability_screened"]
     assert collisions <= 0.01 * n
 

@@ -170,9 +170,11 @@ class AtanCurve final : public ParametricResidual {
   }
 };
 
-CorrectorResult fixed_solve(ParametricResidual& r, bool newton_first, Eigen::VectorXd& z) {
+CorrectorResult fixed_solve(ParametricResidual& r, bool newton_first, Eigen::VectorXd& z,
+                            int max_iterations = CorrectorOptions().max_iterations) {
   CorrectorOptions o;
   o.newton_first = newton_first;
+  o.max_iterations = max_iterations;
   Corrector corrector(r, o);
   corrector.set_weights(Eigen::VectorXd::Ones(2));
   return corrector.solve_at_fixed_parameter(z);
@@ -200,13 +202,35 @@ TEST(Corrector, NewtonFirstMatchesCeresAndHandsOverWhereNewtonDiverges) {
   ASSERT_GT(cubic[1].contraction, 0.0);
   EXPECT_NEAR(cubic[0].contraction, cubic[1].contraction, 0.2 * cubic[1].contraction);
 
+  // Handed over from the same start: what Ceres alone does, to the bit.
   AtanCurve atan_curve;
-  Eigen::VectorXd z(2);
+  Eigen::VectorXd z(2), z_ceres(2);
   z << 2.0, 0.0;
+  z_ceres = z;
   const CorrectorResult r = fixed_solve(atan_curve, true, z);
+  const CorrectorResult ceres = fixed_solve(atan_curve, false, z_ceres);
   ASSERT_TRUE(r.converged) << r.message;
-  EXPECT_NE(r.message.rfind("Newton", 0), 0u) << r.message;  // handed over to Ceres
+  EXPECT_NE(r.message.rfind("Newton", 0), 0u) << r.message;
   EXPECT_NEAR(z[0], 0.0, 1e-9);
+  EXPECT_EQ(z, z_ceres);
+  EXPECT_EQ(r.iterations, ceres.iterations);
+  EXPECT_EQ(r.first_step, ceres.first_step);
+
+  // From x = 0.5 Newton converges (3 steps): the kept Jacobian is refreshed
+  // where the chord steps contract by less than 10x, so the count stays
+  // Newton's (a chord rate of 0.2 kept would take ~12).
+  z << 0.5, 0.0;
+  const CorrectorResult near = fixed_solve(atan_curve, true, z);
+  ASSERT_TRUE(near.converged) << near.message;
+  EXPECT_EQ(near.message.rfind("Newton", 0), 0u) << near.message;
+  EXPECT_LE(near.iterations, 5);
+  EXPECT_NEAR(z[0], 0.0, 1e-9);
+
+  // max_iterations bounds the fast path too: one step cannot reach 1e-9
+  // from x = 0.3 on the cubic, nor can one trust-region iteration.
+  PolynomialCurve curve({0.0, 3.0, 0.0, -1.0});
+  z << 0.3, 1.0;
+  EXPECT_FALSE(fixed_solve(curve, true, z, 1).converged);
 }
 
 }  // namespace

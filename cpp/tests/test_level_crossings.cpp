@@ -51,5 +51,23 @@ TEST(LevelCrossings, CrossingsOfACosineAreItsClosedForm) {
   }
 }
 
+// Near tangency, A = b (1 + 1e-10): each of the 2 k crossings of +b pairs
+// with one 2 sqrt(2e-10) / k apart (a dip across the level and back between
+// two samples, found by the extremum search), the slope ~0 at both.  Every
+// cut lies in [0, 2 pi) and has delta within round-off of the level.
+TEST(LevelCrossings, NearTangentCrossingsAreFoundAndExact) {
+  for (const int k : {1, 3}) {
+    const double b = 1.0, A = b * (1.0 + 1e-10), phi0 = 0.3;
+    const Eigen::VectorXcd c = cosine(A, k, phi0);
+    const std::vector<double> cuts = crossings_of(c, k, b, 16 * (k + 1));
+    EXPECT_EQ(cuts.size(), static_cast<size_t>(2 * k + 2 * k)) << "k = " << k;
+    for (const double phi : cuts) {
+      EXPECT_GE(phi, 0.0);
+      EXPECT_LT(phi, 2.0 * M_PI);
+      EXPECT_LE(std::abs(std::abs(level_crossings::evaluate(c, k, phi)) - b), 1e-14) << "k = " << k;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace pg

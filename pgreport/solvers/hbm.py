@@ -395,14 +395,13 @@ def _replace(settings: ContinuationSettings, **changes) -> ContinuationSettings:
     return ContinuationSettings(**values)
 
 
-def _columns(runs: list, outputs: int, harmonics: int, dofs: int) -> dict[str, Any]:
+def _columns(stacks: list, outputs: int, harmonics: int, dofs: int) -> dict[str, Any]:
     """The branch's per-point arrays as the core stacks them
     (``HbmBranch.columns``: a Python object per point and field cost a
     gear-pair branch ~3 ms, a tenth of its time); the multipliers come
     padded with NaN to the longest list and are cut to each point's count."""
     coefficients = 2 * harmonics + 1  # [y0, a1, b1, ..., aH, bH]
     unknowns = dofs * coefficients + 1  # [coefficients; lambda]
-    stacks = [r.columns for r in runs]
 
     def stack(key: str, shape: tuple[int, ...], dtype: type = float) -> np.ndarray:
         return np.concatenate([np.asarray(c[key], dtype=dtype).reshape(-1, *shape) for c in stacks])
@@ -440,21 +439,19 @@ def _run(model, o, copt, stability, output: str | None, progress, cover_range: b
             return progress(points, lam, step) is not False
     t0 = time.perf_counter()
     runs = [_core.hbm_continuation(model.system, o, copt, stability, cb)]
-    # Each read of a core branch's `points` builds a new list: read once.
-    points = [runs[0].points]
-    if cover_range and _needs_second_run(runs[0], points[0], copt):
+    stacks = [runs[0].columns]
+    if cover_range and _needs_second_run(runs[0], stacks[0], copt):
         # The branch came back through its start (or stalled): follow the
         # branch through the other end of the range too, as a second segment.
         back = _swap(copt)
         runs.append(_core.hbm_continuation(model.system, o, back, stability, cb))
-        points.append(runs[1].points)
+        stacks.append(runs[1].columns)
     wall = time.perf_counter() - t0
-    sols = [s for pts in points for s in pts]
-    sizes = [len(pts) for pts in points]
+    sizes = [len(c["omega"]) for c in stacks]
     segment = np.concatenate([np.full(size, k, dtype=int) for k, size in enumerate(sizes)])
     names, meshes = model.output_names, model.mesh_names
     is_freq = o.parameter == _core.HbmParameter.frequency
-    cols = _columns(runs, len(names), o.harmonics, model.system.dofs)
+    cols = _columns(stacks, len(names), o.harmonics, model.system.dofs)
     omega, scale = cols["omega"], cols["excitation_scale"]
     branch_amp = {n: cols["amplitude"][:, k].copy() for k, n in enumerate(names)}
     stable = cols["stable"]
@@ -494,7 +491,7 @@ def _run(model, o, copt, stability, output: str | None, progress, cover_range: b
                  "outputs": sum(r.output_seconds for r in runs)},
         harmonics=o.harmonics, samples=runs[0].samples, output=output,
         z=cols["z"], segment=segment,
-        stop_reasons=reasons, diagnostics=_diagnostics(runs, len(sols), folds, copt.certify))
+        stop_reasons=reasons, diagnostics=_diagnostics(runs, sum(sizes), folds, copt.certify))
 
 
 def state_amplitude(branch: Branch, row: np.ndarray) -> np.ndarray:
@@ -531,12 +528,13 @@ def _diagnostics(runs, points: int, folds: list[Fold], certify: bool) -> dict[st
     }
 
 
-def _needs_second_run(raw, points: list, copt) -> bool:
+def _needs_second_run(raw, columns: dict, copt) -> bool:
     if raw.stop_reason in ("stopped by callback", "max points"):
         return False
-    if raw.stop_reason != "range end" or not points:
+    z = np.asarray(columns["z"])
+    if raw.stop_reason != "range end" or len(z) == 0:
         return True
-    last = points[-1].z[-1]
+    last = z[-1, -1]
     return abs(last - copt.lambda_start) < 1e-9 * abs(copt.lambda_end - copt.lambda_start)
 
 

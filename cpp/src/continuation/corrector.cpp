@@ -206,7 +206,7 @@ struct Corrector::Impl {
 
   // Scratch of the Newton fast path.
   RowMatrix jacobian;
-  Eigen::VectorXd value, step, start;
+  Eigen::VectorXd value, step;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;
 };
 
@@ -256,19 +256,23 @@ CorrectorResult Corrector::solve_on_sphere(Eigen::Ref<Eigen::VectorXd> z,
 
 // The fast path: Newton on the square augmented system, its Jacobian kept
 // while the steps contract by kChordRatio or better (a kept Jacobian costs a
-// residual evaluation and a back-substitution per step).  Ceres' trust
-// region does the same job with a residual and a Jacobian evaluation, a
-// normal-equation factorisation and its bookkeeping per iteration: on the
-// gear-pair branch that was most of the corrector's time, and nearly every
-// solve of a continuation converges from its predictor in 2-4 Newton steps.
-// Newton gives up as soon as a step fails to shrink both the residual and
-// the step (a hard step, a corner, a start outside Newton's basin, a
-// singular Jacobian); Ceres then solves from the same start.
+// residual evaluation and a back-substitution per step; slower chord steps
+// would take many more steps than Newton, and the step control reads the
+// step count).  Ceres' trust region does the same job with a residual and a
+// Jacobian evaluation, a normal-equation factorisation and its bookkeeping
+// per iteration: on the gear-pair branch that was most of the corrector's
+// time, and nearly every solve of a continuation converges from its
+// predictor in 2-4 Newton steps.  Newton gives up as soon as a step fails to
+// shrink the residual, or a step with the same Jacobian is longer than the
+// one before, or the Jacobian is numerically singular, or after
+// max_iterations (at most kFastIterations) steps; Ceres then solves from the
+// same start.
 // theta_0 = |dz_2| / |dz_1| is measured as the callback measures it for
 // Ceres: the second step uses the first step's Jacobian, and that chord step
 // equals Newton's to first order, so the step control sees the same rate.
-constexpr double kChordRatio = 0.25;  // slower: a fresh Jacobian
-constexpr int kFastIterations = 12;   // more: Ceres takes over
+constexpr double kChordRatio = 0.1;  // slower: a fresh Jacobian (at a chord rate of 0.2, ~12 steps gain 1e-8; Newton 3-4)
+constexpr int kFastIterations = 12;
+constexpr double kSingular = 1e-13;  // reciprocal condition of a singular Jacobian
 
 bool Corrector::Impl::newton(CorrectorResult& res) {
   const double* params[] = {buffer.data()};
@@ -278,21 +282,26 @@ bool Corrector::Impl::newton(CorrectorResult& res) {
     ++(with_jacobian ? res.jacobian_evaluations : res.residual_evaluations);
     return ok && value.allFinite();
   };
+  const auto factorise = [&] {
+    lu.compute(jacobian);
+    return lu.rcond() > kSingular;
+  };
   const auto weighted = [&](const Eigen::VectorXd& d) { return std::sqrt(d.dot(weights.cwiseProduct(d))); };
-  if (!evaluate(true)) return false;
-  lu.compute(jacobian);
+  if (!evaluate(true) || !factorise()) return false;
   res.residual_norm = value.norm();
+  const int most = std::min(kFastIterations, options.max_iterations);
   double previous_step = 0.0;
+  bool fresh = true;  // the Jacobian was evaluated at the current iterate
   for (int k = 0;; ++k) {
     if (res.residual_norm <= options.residual_tolerance) {
       res.converged = true;
       res.message = "Newton converged in " + std::to_string(res.iterations) + " steps";
       return true;
     }
-    if (k == kFastIterations) return false;
+    if (k == most) return false;
     step = -lu.solve(value);
     const double size = weighted(step);
-    if (!std::isfinite(size) || (k > 0 && size > previous_step)) return false;
+    if (!std::isfinite(size) || (!fresh && size > previous_step)) return false;
     if (k == 0) res.first_step = size;
     if (k == 1) res.contraction = size / previous_step;
     const bool refresh = k > 0 && size > kChordRatio * previous_step;
@@ -308,7 +317,8 @@ bool Corrector::Impl::newton(CorrectorResult& res) {
     if (!evaluate(refresh || last_expected)) return false;
     res.residual_norm = value.norm();
     if (res.residual_norm > before) return false;
-    if (refresh) lu.compute(jacobian);
+    fresh = refresh;
+    if (refresh && !factorise()) return false;
   }
 }
 

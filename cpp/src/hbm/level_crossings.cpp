@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <limits>
 
 #include "pg/system/numerics.hpp"
 
@@ -37,23 +38,28 @@ double crossing(const Eigen::Ref<const Eigen::VectorXcd>& c, int degree, double 
                 double fa, double b, double fb) {
   if (fb == 0.0) return b;
   if (fa == 0.0) return a;
+  // |delta - level| below this is round-off: the crossing is found.
+  double size = std::abs(c[degree].real()) + std::abs(level);
+  for (int p = 1; p <= degree; ++p) size += 2.0 * std::abs(c[degree + p]);
+  const double noise = 4.0 * std::numeric_limits<double>::epsilon() * size;
   double x = (a * fb - b * fa) / (fb - fa);
   for (int it = 0; it < 60; ++it) {
     if (!(x > std::min(a, b) && x < std::max(a, b))) x = 0.5 * (a + b);
     double v = 0.0, s = 0.0;
     value_and_slope(c, degree, x, &v, &s);
     v -= level;
-    if (v == 0.0) return x;
+    if (std::abs(v) <= noise) return x;
     if ((v > 0.0) == (fa > 0.0)) {
       a = x, fa = v;
     } else {
       b = x, fb = v;
     }
+    if (std::abs(b - a) <= 1e-15) break;
     const double next = x - v / s;
-    if (std::abs(next - x) <= 1e-15 || std::abs(b - a) <= 1e-15) return next > std::min(a, b) && next < std::max(a, b) ? next : x;
+    if (std::abs(next - x) <= 1e-15 && next > std::min(a, b) && next < std::max(a, b)) return next;
     x = next;
   }
-  return x;
+  return std::abs(fa) < std::abs(fb) ? a : b;  // the bracket's better end
 }
 
 // A dip of delta across `level` and back inside (a0, a1), where both

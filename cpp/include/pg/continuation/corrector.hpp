@@ -26,7 +26,7 @@ namespace pg {
 enum class DenseSolver { kQr, kNormalCholesky };
 
 struct CorrectorOptions {
-  int max_iterations = 25;            // trust-region iterations per solve
+  int max_iterations = 25;            // Newton steps (at most 12) or trust-region iterations per solve
   double residual_tolerance = 1e-9;   // on |[R; c]|_2, absolute
   // Normal equations: half the cost of QR per iteration at the same
   // iteration counts (benchmarks/bench_hbm.py); the final residual is
@@ -44,7 +44,10 @@ struct CorrectorOptions {
 
 struct CorrectorResult {
   bool converged = false;
-  int iterations = 0;             // trust-region iterations (0: start converged)
+  // Newton steps where the fast path solved it, else Ceres' trust-region
+  // iterations (0: start converged).  The evaluation counts include the
+  // fast path's also where Ceres took over.
+  int iterations = 0;
   int residual_evaluations = 0;
   int jacobian_evaluations = 0;
   double residual_norm = 0.0;     // |[R; c]|_2 at the returned z
