@@ -264,7 +264,7 @@ CorrectorResult Corrector::solve_on_sphere(Eigen::Ref<Eigen::VectorXd> z,
 // time, and nearly every solve of a continuation converges from its
 // predictor in 2-4 Newton steps.  Newton gives up as soon as a step fails to
 // shrink the residual, or a step with the same Jacobian is longer than the
-// one before, or the Jacobian is numerically singular, or after
+// one before, or the Jacobian is numerically singular (pivot ratio), or after
 // max_iterations (at most kFastIterations) steps; Ceres then solves from the
 // same start.
 // theta_0 = |dz_2| / |dz_1| is measured as the callback measures it for
@@ -272,7 +272,7 @@ CorrectorResult Corrector::solve_on_sphere(Eigen::Ref<Eigen::VectorXd> z,
 // equals Newton's to first order, so the step control sees the same rate.
 constexpr double kChordRatio = 0.1;  // slower: a fresh Jacobian (at a chord rate of 0.2, ~12 steps gain 1e-8; Newton 3-4)
 constexpr int kFastIterations = 12;
-constexpr double kSingular = 1e-13;  // reciprocal condition of a singular Jacobian
+constexpr double kSingular = 1e-13;  // pivot ratio of a numerically singular Jacobian
 
 bool Corrector::Impl::newton(CorrectorResult& res) {
   const double* params[] = {buffer.data()};
@@ -282,9 +282,12 @@ bool Corrector::Impl::newton(CorrectorResult& res) {
     ++(with_jacobian ? res.jacobian_evaluations : res.residual_evaluations);
     return ok && value.allFinite();
   };
+  // Singular where the smallest pivot is below kSingular of the largest
+  // (O(n); Eigen's rcond() estimate cost ~5 % of a gear-pair branch).
   const auto factorise = [&] {
     lu.compute(jacobian);
-    return lu.rcond() > kSingular;
+    const auto pivots = lu.matrixLU().diagonal().cwiseAbs();
+    return pivots.minCoeff() > kSingular * pivots.maxCoeff();
   };
   const auto weighted = [&](const Eigen::VectorXd& d) { return std::sqrt(d.dot(weights.cwiseProduct(d))); };
   if (!evaluate(true) || !factorise()) return false;
