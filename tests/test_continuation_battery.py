@@ -117,7 +117,7 @@ def test_newton_first_corrector_gives_the_ceres_branch_with_fewer_jacobians():
     branch: as many points, within 1e-4 in Omega, the same fold kinds and
     stability, the folds within 1e-9
     in Omega (measured: 9e-12; the corrector's tolerance is 1e-9), with at
-    most 0.8x the Jacobian evaluations (measured: 1609 vs 2224, 0.72)."""
+    most 0.8x the Jacobian evaluations (measured: 1612 vs 2226, 0.72)."""
     m = pg.GearPairModel(zeta=0.05, Fm=0.1, Fa=0.08)
     newton, ceres = (pg.hbm.continuation(m, (0.3, 2.0), harmonics=7,
                                          corrector=pg.hbm.CorrectorSettings(newton_first=first))
