@@ -543,7 +543,9 @@ def sweep(model: Model, omegas: Sequence[float] | np.ndarray, direction: Literal
         return {k: np.array([getattr(p, attr)[k] for p in points], dtype=dtype) for k in keys}
 
     amplitude = table("amplitude", names)
-    p_omega = np.concatenate([np.full(p.poincare.shape[1] - 1, p.omega) for p in points]) if points else np.zeros(0)
+    # A failed point has no Poincare samples (its status and message say why).
+    p_omega = (np.concatenate([np.full(max(p.poincare.shape[1] - 1, 0), p.omega) for p in points])
+               if points else np.zeros(0))
     p_values = {k: (np.concatenate([p.poincare_outputs[k][1:] for p in points]) if points else np.zeros(0))
                 for k in names}
     return Sweep(

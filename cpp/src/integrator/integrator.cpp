@@ -311,24 +311,22 @@ void RkIntegrator::accept_with_switches(double t_new,
   crossed.clear();
   const double tol = 8.0 * kEps * std::max(1.0, std::abs(t_new));
   interpolate(t_switch, y_switch_);
+  // A candidate already on or past its boundary at t_switch and heading out
+  // switches too, even if its own root came out a few ulps later: in-phase
+  // elements cross together, and one left behind at g <= 0 starts the next
+  // step outside its region, where neither check sees it (a step ending
+  // inside again hid a whole contact loss of one of three in-phase planets:
+  // e = 2, Omega 1.7053, rtol 1e-8, 3 of 12 shooting starts).  Heading in
+  // (g ~ 0 because it switched itself an instant ago) it stays; so does a
+  // grazing one (rate exactly 0).  Only the step's candidates: the same
+  // test over every function was tried (stop 23) and not kept without a
+  // case that needs it.
+  problem_.switch_values(t_switch, y_switch_, g_switch_);
+  if (has_rates_) problem_.switch_rates(t_switch, y_switch_, rate_switch_);
   for (std::size_t i = 0; i < candidates.size(); ++i) {
-    if (roots[i] <= t_switch + tol) crossed.push_back(candidates[i]);
-  }
-  // Any function already on or past its boundary at t_switch and heading
-  // out switches too, even if its own root came out a few ulps later:
-  // in-phase elements cross together, and one left behind at g <= 0 starts
-  // the next step outside its region, where neither check sees it (a step
-  // ending inside again hid a whole contact loss of one of three in-phase
-  // planets: e = 2, Omega 1.7053, rtol 1e-8, 3 of 12 shooting starts).
-  // Heading in (g ~ 0 because it switched itself an instant ago) it stays;
-  // so does a grazing one (rate exactly 0).
-  if (has_rates_) {
-    problem_.switch_values(t_switch, y_switch_, g_switch_);
-    problem_.switch_rates(t_switch, y_switch_, rate_switch_);
-    for (int k = 0; k < g_switch_.size(); ++k) {
-      const bool leaving = g_switch_[k] <= 0.0 && rate_switch_[k] < 0.0;
-      if (leaving && std::find(crossed.begin(), crossed.end(), k) == crossed.end()) crossed.push_back(k);
-    }
+    const int k = candidates[i];
+    const bool leaving = has_rates_ && g_switch_[k] <= 0.0 && rate_switch_[k] < 0.0;
+    if (roots[i] <= t_switch + tol || leaving) crossed.push_back(k);
   }
   if (observer) observer(*this, t_old_, t_switch);
   problem_.on_switch(t_switch, y_switch_, crossed);
